@@ -1,0 +1,51 @@
+# Sandy: two commands do everything on a fresh Debian machine.
+#   make demo   -- installs what is missing, then plays the Sandy scenario (thesis 1.1)
+#   make test   -- installs what is missing, then runs the plunit tests and pytest
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.sandy-installed
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+DEMO_OUT ?= demo-out
+
+.PHONY: demo test system deps plunit pytest lint bench clean
+
+system:
+	@if ! command -v swipl >/dev/null 2>&1 || ! command -v dot >/dev/null 2>&1; then \
+	  echo "Installing swi-prolog-nox and graphviz with apt-get"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq swi-prolog-nox graphviz; \
+	fi
+
+$(STAMP): pyproject.toml
+	@[ -x $(PY) ] || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[dev]'
+	@touch $(STAMP)
+
+deps: system $(STAMP)
+
+demo: deps
+	$(VENV)/bin/sandy demo --out $(DEMO_OUT)
+
+plunit: deps
+	swipl -q -g "consult('prolog/tests/tests.pl'), run_tests" -t halt
+
+pytest: deps
+	$(PY) -m pytest
+
+test: deps
+	@rc=0; \
+	swipl -q -g "consult('prolog/tests/tests.pl'), run_tests" -t halt || rc=1; \
+	$(PY) -m pytest || rc=1; \
+	exit $$rc
+
+lint: deps
+	$(VENV)/bin/ruff check .
+
+bench: deps
+	@for b in bench/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache $(DEMO_OUT)

@@ -1,0 +1,5 @@
+"""``python -m kbengine`` runs the ``sandy`` command."""
+
+from kbengine.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,10 @@
+"""Subcommands: kb (placeholder until implemented)."""
+
+from kbengine.cli import not_yet
+
+
+def register(sub) -> None:
+    """Add the subcommands of this module to the ``sandy`` parser."""
+    p = sub.add_parser("kb", help="kb (not implemented yet)")
+    p.add_argument("rest", nargs="*")
+    p.set_defaults(func=not_yet("kb"))
