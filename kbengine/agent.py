@@ -1,0 +1,789 @@
+"""The robot end to end: the online semantic mapping loop of thesis Alg. 1.
+
+sense -> events -> phi_ISM -> commands -> grounding (Alg. 5) -> planning -> Petri Net Plan
+executed in sim2d -> effects, sensing results and failures back into the KB -> replan.
+
+The :class:`Robot` owns one simulated world (the ground truth) and one knowledge base (the
+robot's beliefs); they differ, and the scenario runner checks both. Knowledge revision
+(thesis 1.1): when a search finds the sought object missing where it was believed or
+usually stored, the negative observation enters the KB (``not_on/2``), the next candidate
+place (by typicality and subsumption) is planned for, and when the object turns up
+elsewhere the robot records that its owner misplaces such things.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+import planner
+import planner.pnp as pnp
+import qsr
+import sim2d
+from kbengine import grounding as grounding_mod
+from kbengine.errors import KBError
+from kbengine.kb import KnowledgeBase
+from kbengine.lexicon import Lexicon
+from kbengine.parser import parse
+from kbengine.scenario import Scenario, Step
+
+__all__ = ["Robot", "StepOutcome", "CommandOutcome"]
+
+#: Seconds of simulated time per control tick.
+TICK = 0.1
+#: The most plans tried for one command before giving up (the first plan plus replans).
+MAX_PLANS = 8
+#: Simulated seconds one command may take before the robot gives up.
+COMMAND_TIME_LIMIT = 600.0
+#: Classes whose instances the planner treats as containers (things hold objects in them).
+CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "bag", "case", "cup", "mug")
+#: An object whose largest extent is below this many metres is portable (a planner item).
+PORTABLE_SIZE = 0.5
+
+
+@dataclass
+class CommandOutcome:
+    """What became of one command: the step status plus what the runner reports."""
+
+    status: str
+    reply: str
+    grounded: dict[str, str] = field(default_factory=dict)
+    plan: list[str] = field(default_factory=list)
+    failures: list[str] = field(default_factory=list)
+
+
+@dataclass
+class StepOutcome:
+    """The result of one scenario step (shared/spec/cli.md, ``sandy run --json``)."""
+
+    index: int
+    status: str
+    reply: str
+    grounded: dict[str, str]
+    plan: list[str]
+    failures: list[str]
+    time: float
+
+    def as_json(self) -> dict[str, Any]:
+        """The step as the runner's JSON document shows it."""
+        return {
+            "index": self.index,
+            "status": self.status,
+            "reply": self.reply,
+            "grounded": dict(self.grounded),
+            "plan": list(self.plan),
+            "failures": list(self.failures),
+            "time": round(self.time, 3),
+        }
+
+
+class _Trace:
+    """JSON-lines trace with simulated time only, so same seed gives the same file."""
+
+    def __init__(self, stream: IO[str] | None) -> None:
+        self.stream = stream
+
+    def write(self, kind: str, time: float, **data: Any) -> None:
+        if self.stream is None:
+            return
+        record = {"t": round(time, 3), "kind": kind, **data}
+        self.stream.write(json.dumps(record, sort_keys=True, default=str) + "\n")
+
+
+@dataclass
+class _Pending:
+    """A clarification question waiting for the person's answer."""
+
+    result: Any
+    parse: Any
+    speaker: str | None
+    utterance: str
+
+
+class Robot:
+    """Sandy: the agent of thesis Alg. 1 over a simulated world and a Prolog KB.
+
+    ``narrate`` receives one line per thing the robot believes, decides or does.
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        *,
+        seed: int | None = None,
+        narrate: Callable[[str], None] | None = None,
+        trace: IO[str] | None = None,
+        use_qsr: bool = True,
+        affordances: bool = True,
+        kb: KnowledgeBase | None = None,
+        skip_knowledge: bool = False,
+    ) -> None:
+        self.scenario = scenario
+        self.seed = scenario.seed if seed is None else seed
+        self.rng = np.random.default_rng(self.seed)
+        self.world = sim2d.World.from_dict(dict(scenario.world), seed=self.seed)
+        self.narrate = narrate or (lambda line: None)
+        self.trace = _Trace(trace)
+        self.use_qsr = use_qsr
+        self.kb = kb or KnowledgeBase()
+        self.affordances = None
+        if affordances:
+            from sim2d.affordance import AffordanceLibrary
+
+            self.affordances = AffordanceLibrary.default(seed=self.seed)
+        self.geometry: dict[str, qsr.Region] = {}
+        self.pending: _Pending | None = None
+        self.alias: dict[str, str] = {}
+        self.plans: list[list[str]] = []
+        self.last_net: Any = None
+        self.last_snapshot: Any = None
+        self.last_goals: list[tuple[str, ...]] = []
+        self.last_grounding: Any = None
+        self._speaker: str | None = None
+        self._failure: str | None = None
+        self._load_knowledge(skip_knowledge)
+        self.lexicon = Lexicon.from_kb(self.kb)
+
+    # ------------------------------------------------------------------ knowledge
+    def _load_knowledge(self, skip: bool = False) -> None:
+        if not skip:  # a KB resumed from its journal already holds this knowledge
+            world = self.scenario.world
+            entities = [dict(e) for e in world.get("entities", [])]
+            entities += [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
+            self.kb.load_knowledge(dict(self.scenario.knowledge), entities=entities,
+                                   people=[dict(p) for p in world.get("people", [])])
+        for name in self.kb.instances():
+            region = self._true_region(name)
+            if region is not None:
+                self.geometry[name] = region
+        self.geometry["robot"] = self._robot_region()
+
+    def _true_region(self, name: str) -> qsr.Region | None:
+        """The ground-truth geometry of a world thing as the robot perceives a mapped one."""
+        from shapely.geometry import Point
+
+        if name in self.world.entities:
+            ent = self.world.entities[name]
+            return qsr.Region(name, ent.footprint, ent.heading)
+        if name in self.world.people:
+            x, y, h = self.world.people[name].pose
+            return qsr.Region(name, Point(x, y).buffer(0.25), h)
+        return None
+
+    def _robot_region(self) -> qsr.Region:
+        from shapely.geometry import Point
+
+        x, y, h = self.world.robot.pose
+        return qsr.Region("robot", Point(x, y).buffer(0.25), h)
+
+    def _refresh_dynamic_geometry(self) -> None:
+        """People and the robot move; their regions are re-read before each grounding."""
+        self.geometry["robot"] = self._robot_region()
+        for name in self.world.people:
+            if name in self.geometry:
+                self.geometry[name] = self._true_region(name)  # type: ignore[assignment]
+        for name, region in list(self.geometry.items()):
+            if name in self.world.entities and self._believed_support(name):
+                self.geometry[name] = self._true_region(name) or region
+
+    def _believed_support(self, name: str) -> str | None:
+        for pred in ("on", "in", "held_by"):
+            row = self.kb.ask_one(pred, name, _var("S"))
+            if row:
+                return str(row["S"])
+        return None
+
+    # ------------------------------------------------------------------ steps
+    def do_step(self, step: Step) -> StepOutcome:
+        """Play one scenario step and return what happened."""
+        start = self.world.time
+        self.trace.write("step", start, index=step.index, kind=step.kind, value=step.value)
+        if step.kind == "say":
+            speaker = step.by or self.scenario.first_person
+            if step.point is not None:
+                out = self.label(step.value, step.point, speaker=speaker)
+            else:
+                out = self.hear(step.value, speaker=speaker)
+        elif step.kind == "answer":
+            out = self.answer(step.value)
+        elif step.kind == "observe":
+            out = self.observe()
+        elif step.kind == "change":
+            out = self.change(step.value)
+        elif step.kind == "wait":
+            self.wait(float(step.value))
+            out = CommandOutcome("done", f"waited {float(step.value):g} s")
+        else:  # pragma: no cover - the scenario loader rejects other kinds
+            raise KBError(f"unknown step kind {step.kind}")
+        grounded = {role: self.alias.get(name, name) for role, name in out.grounded.items()}
+        self.trace.write("outcome", self.world.time, index=step.index, status=out.status,
+                         reply=out.reply, grounded=grounded, plan=out.plan, failures=out.failures)
+        return StepOutcome(step.index, out.status, out.reply, grounded, out.plan, out.failures,
+                           self.world.time - start)
+
+    def wait(self, seconds: float) -> None:
+        """Let simulated time pass (the robot stands still)."""
+        end = self.world.time + seconds
+        while self.world.time < end - 1e-9:
+            self.world.step(min(TICK, end - self.world.time))
+
+    def change(self, change: Mapping[str, Any]) -> CommandOutcome:
+        """A change of the world the robot does not see (spec ``change``)."""
+        if "move" in change:
+            relation = change.get("relation", "on")
+            target = change["to"]
+            kwargs = {"in_": target} if relation == "in" else {relation: target}
+            self.world.move(change["move"], **kwargs)
+            text = f"(unseen) {change['move']} is now {relation.replace('_', ' ')} {target}"
+        elif "remove" in change:
+            self.world.remove(change["remove"])
+            text = f"(unseen) {change['remove']} is gone"
+        else:
+            after = float(change.get("after", 0.0))
+            self.world.set_attention(change["person"], bool(change["attention"]), after=after)
+            text = (f"(unseen) {change['person']} will {'pay' if change['attention'] else 'stop paying'} "
+                    f"attention{f' in {after:g} s' if after else ''}")
+        self.narrate(text)
+        return CommandOutcome("done", text)
+
+    # ------------------------------------------------------------------ perception (Alg. 2, 3)
+    def label(self, text: str, point: str | Sequence[float], *, speaker: str | None) -> CommandOutcome:
+        """Speech plus laser pointing (Alg. 2): an event labelling the segmented object."""
+        from kbengine import mapping
+
+        heard = self.world.speech(text, self.rng)
+        spot = self.world.pointer_spot(point, self.rng)
+        detection = self.world.segment_at(spot)
+        self.narrate(f"{speaker or 'someone'} points at ({spot[0]:.2f}, {spot[1]:.2f}) and says: {heard!r}")
+        if detection is None:
+            return CommandOutcome("failed", "I see nothing where you point.", failures=["nothing segmented"])
+        result = mapping.label_event(self, heard, detection, spot)
+        return result
+
+    def observe(self) -> CommandOutcome:
+        """Look around from here (Alg. 3): recognition events for objects of known classes."""
+        from kbengine import mapping
+
+        detections = self.world.camera(self.rng)
+        return mapping.recognition_events(self, detections)
+
+    # ------------------------------------------------------------------ language
+    def hear(self, text: str, *, speaker: str | None) -> CommandOutcome:
+        """An utterance: a command is grounded, planned and executed; a statement is learned."""
+        heard = self.world.speech(text, self.rng)
+        if heard != text:
+            self.narrate(f"{speaker or 'someone'} says {text!r}; the robot hears {heard!r}")
+        else:
+            self.narrate(f"{speaker or 'someone'} says: {text!r}")
+        self.lexicon = Lexicon.from_kb(self.kb)
+        parsed = parse(heard, self.lexicon)
+        return self._understand(parsed, speaker=speaker, utterance=heard)
+
+    def answer(self, text: str) -> CommandOutcome:
+        """The person's reply to the pending clarification question."""
+        from kbengine import dialogue
+
+        if self.pending is None:  # nothing asked: the person simply says it (again)
+            return self.hear(text, speaker=self.scenario.first_person)
+        pending, self.pending = self.pending, None
+        self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
+        self._refresh_dynamic_geometry()
+        result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
+                                         lexicon=self.lexicon, use_qsr=self.use_qsr)
+        return self._after_grounding(result, pending.parse, pending.speaker, pending.utterance)
+
+    def _understand(self, parsed: Any, *, speaker: str | None, utterance: str) -> CommandOutcome:
+        self._refresh_dynamic_geometry()
+        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+                                      use_qsr=self.use_qsr, robot="robot")
+        return self._after_grounding(result, parsed, speaker, utterance)
+
+    def _after_grounding(self, result: Any, parsed: Any, speaker: str | None, utterance: str) -> CommandOutcome:
+        self.last_grounding = result
+        status = result.status.value if hasattr(result.status, "value") else str(result.status)
+        status = status.lower()
+        roles = dict(result.roles)
+        for line in _explanation_lines(result):
+            self.narrate("  " + line)
+        if status == "ambiguous":
+            self.pending = _Pending(result, parsed, speaker, utterance)
+            question = result.question or "Which one do you mean?"
+            self.narrate(f"Sandy asks: {question}")
+            return CommandOutcome("asked", question, grounded=roles)
+        if status == "not_understood":
+            reply = getattr(result, "message", None) or "Sorry, I did not understand."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("not_understood", reply)
+        if status in ("inconsistent", "unsupported"):
+            reply = getattr(result, "message", None) or (
+                "I cannot do that." if status == "unsupported" else "That contradicts what I know.")
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("rejected", reply, grounded=roles)
+        if result.learned:
+            self.narrate("Sandy learns: " + ", ".join(_fmt_fact(f) for f in result.learned))
+        frames = list(getattr(parsed, "frames", []) or [])
+        is_statement = getattr(result, "is_statement", None)
+        if is_statement is None:
+            is_statement = bool(frames) and all(
+                getattr(f, "frame", getattr(f, "name", "")) == "Being_located" for f in frames)
+        if is_statement or (status == "unknown" and result.learned and not roles):
+            reply = "I see. " + ("I learned: " + ", ".join(_fmt_fact(f) for f in result.learned)
+                                 if result.learned else "I knew that already.")
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("learned", reply, grounded=roles)
+        if status == "unknown" and not roles:
+            reply = getattr(result, "message", None) or "I do not know what you mean."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("failed", reply)
+        return self.execute(result, frames, speaker)
+
+    # ------------------------------------------------------------------ acting
+    def execute(self, result: Any, frames: Sequence[Any], speaker: str | None) -> CommandOutcome:
+        """Plan the grounded command and run its Petri Net Plan in the world, replanning on failure."""
+        roles = dict(result.roles)
+        hypothetical = dict(getattr(result, "hypothetical", {}) or {})
+        self._introduce_hypotheticals(hypothetical)
+        goals_by_frame = [g for g in (self.goals_for(frame, roles, speaker) for frame in frames) if g]
+        if not goals_by_frame:
+            goals_by_frame = [self.goals_for(None, roles, speaker)]
+        goals_by_frame = [g for g in goals_by_frame if g]
+        if not goals_by_frame:
+            reply = "I understood, but I do not know how to do that."
+            return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
+        first_plan: list[str] = []
+        failures: list[str] = []
+        deadline = self.world.time + COMMAND_TIME_LIMIT
+        for goals in goals_by_frame:
+            status, plan_strings, fails = self._achieve(goals, hypothetical, speaker, deadline)
+            first_plan = first_plan or plan_strings
+            failures += fails
+            if status != "done":
+                grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+                reply = "I could not do it: " + (fails[-1] if fails else "no plan")
+                self.narrate(f"Sandy: {reply}")
+                return CommandOutcome("failed", reply, grounded=grounded, plan=first_plan, failures=failures)
+        grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+        reply = "Done."
+        self.narrate("Sandy: done.")
+        return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+
+    def _introduce_hypotheticals(self, hypothetical: Mapping[str, str]) -> None:
+        """An object of a known class the robot has not seen yet enters the KB as a placeholder."""
+        for name, cls in hypothetical.items():
+            if not self.kb.holds("instance_of", name, _var("C")):
+                with self.kb.transaction() as tx:
+                    tx.tell("instance_of", name, cls)
+                self.narrate(f"Sandy believes there is a {cls.replace('_', ' ')} ({name}) somewhere")
+
+    def goals_for(self, frame: Any, roles: Mapping[str, str], speaker: str | None) -> list[tuple[str, ...]]:
+        """The planning goal of one grounded frame (the frame's name decides the goal's shape)."""
+        name = getattr(frame, "frame", None) or getattr(frame, "name", None) if frame is not None else None
+        frame_roles = dict(roles)
+        if frame is not None and hasattr(frame, "elements"):
+            # a coordinated command grounds each frame's roles under "Frame.Role" or plain "Role"
+            for role in frame.elements:
+                key = f"{name}.{role}"
+                if key in roles:
+                    frame_roles[role] = roles[key]
+        theme = frame_roles.get("Theme")
+        goal = frame_roles.get("Goal")
+        person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
+        if name in ("Bringing", "Giving"):
+            if goal and goal not in self.world.people and goal != speaker:
+                return [self._placement_goal(theme, goal)] if theme else []
+            target = person or goal or speaker
+            return [("held_by", theme, target)] if theme and target else []
+        if name == "Placing":
+            if not (theme and goal):
+                return []
+            return [self._placement_goal(theme, goal)]
+        if name == "Taking":
+            return [("holding", theme)] if theme else []
+        if name == "Motion":
+            target = goal or frame_roles.get("Ground")
+            return [("robot_at", target)] if target else []
+        if name == "Cotheme":
+            target = frame_roles.get("Cotheme") or speaker
+            return [("followed", target)] if target else []
+        if name in ("Locating", "Inspecting"):
+            sought = frame_roles.get("Sought_entity") or theme
+            if not sought:
+                return []
+            where = frame_roles.get("Location") or frame_roles.get("Ground")
+            return [("robot_at", where)] if where else [("holding", sought)]
+        if name is None and theme:
+            return [("holding", theme)]
+        return []
+
+    def _placement_goal(self, theme: str, goal: str) -> tuple[str, ...]:
+        if self._is_container(goal):
+            return ("in", theme, goal)
+        return ("on", theme, goal)
+
+    def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
+                 speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
+        first: list[str] = []
+        failures: list[str] = []
+        for attempt in range(MAX_PLANS):
+            goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
+            if all(self._goal_believed(g) for g in goals):
+                return "done", first, failures
+            snapshot = self.snapshot()
+            self.last_snapshot, self.last_goals = snapshot, list(goals)
+            result = planner.solve(snapshot, goals, timeout=20.0)
+            status = result.status.name.lower() if hasattr(result.status, "name") else str(result.status)
+            if status != "solved":
+                failures.append(f"no plan for {', '.join(_fmt_fact(g) for g in goals)}: "
+                                f"{status}{' (' + result.reason + ')' if result.reason else ''}")
+                self.narrate(f"Sandy finds no plan: {failures[-1]}")
+                return "failed", first, failures
+            plan_strings = [planner.format_action(a) for a in result.actions]
+            self.plans.append(plan_strings)
+            first = first or plan_strings
+            self.narrate(f"Sandy plans ({result.planner}, {result.time_s * 1000:.0f} ms): "
+                         + "; ".join(plan_strings))
+            self.trace.write("plan", self.world.time, attempt=attempt, actions=plan_strings,
+                             planner=result.planner)
+            net = pnp.compile_plan(plan_strings, pnp.default_rules())
+            self.last_net = net
+            outcome, failure = self._run_net(net, speaker, deadline)
+            if outcome == "goal":
+                if all(self._goal_believed(g) for g in [tuple(self.alias.get(a, a) for a in g) for g in goals]):
+                    return "done", first, failures
+                continue
+            failures.append(failure or outcome)
+            if self.world.time >= deadline:
+                return "failed", first, failures
+            self.narrate(f"Sandy replans from what it knows now ({failure})")
+        return "failed", first, failures + ["too many replans"]
+
+    def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
+        self._failure: str | None = None
+        self._speaker = speaker
+        executor = pnp.Executor(net, self._make_action, self._condition)
+        while True:
+            status = executor.tick(TICK)
+            name = status.name.lower() if hasattr(status, "name") else str(status)
+            if name in ("goal", "fail", "stuck", "timeout", "interrupted"):
+                self.trace.write("net", self.world.time, status=name)
+                return name, self._failure
+            self.world.step(TICK)
+            if self.world.time >= deadline:
+                executor.interrupt()
+                return "timeout", "the command took too long"
+
+    def _condition(self, atom: str) -> bool:
+        try:
+            return bool(self.kb.ask_text(atom))
+        except KBError:
+            return False
+
+    # ------------------------------------------------------------------ actions and their effects
+    def _make_action(self, name: str, args: tuple[str, ...]) -> Any:
+        return _KBAction(self, name, tuple(args))
+
+    def on_action_start(self, name: str, args: tuple[str, ...]) -> None:
+        self.narrate(f"Sandy starts {name}({', '.join(args)})")
+        self.trace.write("action", self.world.time, event="start", action=name, args=list(args))
+
+    def on_action_success(self, name: str, args: tuple[str, ...], action: Any) -> None:
+        """Effects of a finished action enter the KB in one transaction."""
+        kb = self.kb
+        self.trace.write("action", self.world.time, event="end", action=name, args=list(args))
+        if name == "search":
+            obj, place = args
+            found = getattr(action, "found", None) or obj
+            self._identify(obj, found, place)
+            return
+        with kb.transaction() as tx:
+            if name == "pick":
+                obj, support = args
+                _retract_location(kb, tx, obj)
+                tx.tell("held_by", obj, "robot")
+            elif name == "take_out":
+                obj, container = args
+                _retract_location(kb, tx, obj)
+                tx.tell("held_by", obj, "robot")
+            elif name == "receive":
+                obj, person = args
+                _retract_location(kb, tx, obj)
+                tx.tell("held_by", obj, "robot")
+            elif name == "place":
+                obj, support = args
+                _retract_location(kb, tx, obj)
+                tx.tell("on", obj, support)
+            elif name == "put_in":
+                obj, container = args
+                _retract_location(kb, tx, obj)
+                tx.tell("in", obj, container)
+            elif name == "handover":
+                obj, person = args
+                _retract_location(kb, tx, obj)
+                tx.tell("held_by", obj, person)
+        self.narrate(f"Sandy finished {name}({', '.join(args)})")
+
+    def on_action_failure(self, name: str, args: tuple[str, ...], reason: str) -> None:
+        """A failed action teaches the robot something: absent objects are recorded."""
+        self._failure = f"{name}({', '.join(args)}) failed: {reason}"
+        self.narrate(f"Sandy: {self._failure}")
+        self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
+        if name in ("search", "pick", "take_out"):
+            obj, place = args
+            relation = "not_in" if (name == "take_out" or self._is_container(place)) else "not_on"
+            with self.kb.transaction() as tx:
+                for pred in ("on", "in", "maybe_on", "maybe_in"):
+                    if self.kb.holds(pred, obj, place):
+                        tx.retract(pred, obj, place)
+                tx.tell(relation, obj, place)
+            self.narrate(f"Sandy revises its beliefs: {relation}({obj}, {place})")
+
+    def _identify(self, placeholder: str, found: str, place: str) -> None:
+        """A searched-for object was seen: bind the placeholder to the recognised entity."""
+        kb = self.kb
+        relation = "in" if self._is_container(place) else "on"
+        cls_row = kb.ask_one("instance_of", placeholder, _var("C"))
+        with kb.transaction() as tx:
+            if found != placeholder:
+                truth_cls = self.world.entities[found].cls if found in self.world.entities else None
+                if cls_row:
+                    tx.retract("instance_of", placeholder, cls_row["C"])
+                for pred in ("not_on", "not_in"):
+                    for row in kb.ask(pred, placeholder, _var("P")):
+                        tx.retract(pred, placeholder, row["P"])
+                        tx.tell(pred, found, row["P"])
+                if not kb.holds("instance_of", found, _var("C")):
+                    tx.tell("instance_of", found, truth_cls or (cls_row["C"] if cls_row else "object"))
+                self.alias[placeholder] = found
+            _retract_location(kb, tx, found)
+            tx.tell(relation, found, place)
+        region = self._true_region(found)
+        if region is not None:
+            self.geometry[found] = region
+        self.narrate(f"Sandy sees {found} {relation} {place}")
+        self._revise_typicality(found, place)
+
+    def _revise_typicality(self, obj: str, place: str) -> None:
+        """Found elsewhere than usual (thesis 1.1): the owner misplaces such things."""
+        kb = self.kb
+        row = kb.ask_one("instance_of", obj, _var("C"))
+        if not row:
+            return
+        cls = str(row["C"])
+        usual = [str(r["P"]) for r in kb.ask("usually_stores", _var("P"), cls)]
+        if not usual or place in usual:
+            return
+        owner = self._speaker
+        with kb.transaction() as tx:
+            if owner and not kb.holds("misplaces", owner, cls):
+                tx.tell("misplaces", owner, cls)
+            if not kb.holds("sometimes_stores", place, cls):
+                tx.tell("sometimes_stores", place, cls)
+        self.narrate(f"Sandy learns that {owner or 'someone'} misplaces {cls.replace('_', ' ')}s: "
+                     f"{place} sometimes holds them")
+
+    # ------------------------------------------------------------------ planning snapshot
+    def _is_container(self, name: str) -> bool:
+        classes = set(self.kb.type_of(name)) if name in self._instances() else set()
+        if name in self.world.entities:
+            classes.add(self.world.entities[name].cls)
+        return any(c in CONTAINER_CLASSES for c in classes)
+
+    def _instances(self) -> set[str]:
+        return set(self.kb.instances())
+
+    def _is_person(self, name: str) -> bool:
+        return "person" in self.kb.type_of(name)
+
+    def _is_portable(self, name: str) -> bool:
+        if self._is_person(name) or self._is_container(name):
+            return False
+        types = set(self.kb.type_of(name))
+        if types & {"location", "connecting_architecture", "furniture", "wall", "room", "door"}:
+            return False
+        if self._believed_support(name) or self.kb.holds("maybe_on", name, _var("P")):
+            return True
+        region = self.geometry.get(name)
+        if region is not None:
+            minx, miny, maxx, maxy = region.geometry.bounds
+            return max(maxx - minx, maxy - miny) < PORTABLE_SIZE
+        # unseen objects of a known class (placeholders) are portable things to look for
+        return True
+
+    def snapshot(self) -> planner.Snapshot:
+        """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
+        from kbengine import planning_snapshot
+
+        return planning_snapshot.build(self)
+
+    def _goal_believed(self, goal: tuple[str, ...]) -> bool:
+        pred, *args = goal
+        if pred == "holding":
+            return self.kb.holds("held_by", args[0], "robot")
+        if pred == "robot_at":
+            return self.world.holds(f"near(robot, {args[0]})")
+        if pred == "followed":
+            return False
+        return self.kb.holds(pred, *args)
+
+    # ------------------------------------------------------------------ artifacts
+    def write_artifacts(self, out: Path) -> list[Path]:
+        """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""
+        out.mkdir(parents=True, exist_ok=True)
+        written = []
+        sim2d.render_png(self.world, out / "world.png")
+        written.append(out / "world.png")
+        if self.last_snapshot is not None:
+            written += list(planner.write_pddl(self.last_snapshot, self.last_goals, out))
+        if self.last_net is not None:
+            pnp.write_pnml(self.last_net, out / "plan.pnml")
+            pnp.write_dot(self.last_net, out / "plan.dot")
+            written += [out / "plan.pnml", out / "plan.dot"]
+            try:
+                pnp.render_png(self.last_net, out / "plan.png")
+                written.append(out / "plan.png")
+            except Exception as exc:  # graphviz missing: the DOT file is still there
+                self.narrate(f"(could not render plan.png: {exc})")
+        return written
+
+
+class _KBAction:
+    """A situated sim2d action whose effects and failures flow back into the KB.
+
+    The sim2d action is made lazily at ``start`` so that a placeholder identified by an
+    earlier search is already bound to the entity it turned out to be.
+    """
+
+    def __init__(self, robot: Robot, name: str, args: tuple[str, ...]) -> None:
+        self.robot = robot
+        self.name = f"{name}({', '.join(args)})"
+        self.action_name = name
+        self.args = args
+        self.inner: Any = None
+        self.failure_reason: str | None = None
+        self.found: str | None = None
+
+    def _resolved(self) -> tuple[str, ...]:
+        return tuple(self.robot.alias.get(a, a) for a in self.args)
+
+    def start(self) -> None:
+        args = self._resolved()
+        self.robot.on_action_start(self.action_name, args)
+        if self.action_name == "search":
+            self.inner = _SearchAction(self.robot, *args)
+        else:
+            self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
+                                           affordances=self.robot.affordances)
+        self.inner.start()
+
+    def step(self, dt: float) -> Any:
+        status = self.inner.step(dt)
+        name = status.name if hasattr(status, "name") else str(status).upper()
+        if name == "SUCCEEDED":
+            self.found = getattr(self.inner, "found", None)
+            self.robot.on_action_success(self.action_name, self._resolved(), self)
+        elif name == "FAILED":
+            self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
+            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason)
+        return status
+
+    def interrupt(self) -> None:
+        if self.inner is not None:
+            self.inner.interrupt()
+
+    def resume(self) -> None:
+        if self.inner is not None:
+            self.inner.resume()
+
+
+class _SearchAction:
+    """search(Object, Place): look at the place for the object or for any of its class.
+
+    A placeholder (an object of a known class not yet seen) is matched by class with
+    subsumption against the camera's recognitions on or in the place; a known object by
+    its identity. Fails honestly when nothing fitting is seen.
+    """
+
+    LOOK_TIME = 2.0
+
+    def __init__(self, robot: Robot, obj: str, place: str) -> None:
+        self.robot = robot
+        self.obj = obj
+        self.place = place
+        self.elapsed = 0.0
+        self.found: str | None = None
+        self.failure_reason: str | None = None
+        self.interrupted = False
+
+    def start(self) -> None:
+        self.elapsed = 0.0
+
+    def step(self, dt: float) -> Any:
+        if self.interrupted:
+            return sim2d.ActionStatus.RUNNING
+        self.elapsed += dt
+        if self.elapsed < self.LOOK_TIME:
+            return sim2d.ActionStatus.RUNNING
+        robot = self.robot
+        row = robot.kb.ask_one("instance_of", self.obj, _var("C"))
+        sought_cls = str(row["C"]) if row else None
+        place_region = robot.geometry.get(self.place) or robot._true_region(self.place)
+        for det in robot.world.camera(robot.rng):
+            if place_region is not None:
+                from shapely.geometry import Point
+
+                if place_region.geometry.distance(Point(det.center[0], det.center[1])) > 0.3:
+                    continue
+            if det.truth == self.obj or (
+                sought_cls and det.cls and (det.cls == sought_cls or robot.kb.subclass_of(det.cls, sought_cls))
+            ):
+                self.found = det.truth or self.obj
+                return sim2d.ActionStatus.SUCCEEDED
+        self.failure_reason = f"no {(sought_cls or self.obj).replace('_', ' ')} seen at {self.place}"
+        return sim2d.ActionStatus.FAILED
+
+    def interrupt(self) -> None:
+        self.interrupted = True
+
+    def resume(self) -> None:
+        self.interrupted = False
+
+
+def _retract_location(kb: KnowledgeBase, tx: Any, obj: str) -> None:
+    for pred in ("on", "in", "held_by", "maybe_on", "maybe_in"):
+        for row in kb.ask(pred, obj, _var("S")):
+            tx.retract(pred, obj, row["S"])
+
+
+def _var(name: str) -> Any:
+    from kbengine.kb import Var
+
+    return Var(name)
+
+
+def _fmt_fact(fact: Iterable[Any]) -> str:
+    pred, *args = tuple(fact)
+    return f"{pred}({', '.join(str(a) for a in args)})"
+
+
+def _explanation_lines(result: Any) -> list[str]:
+    lines = []
+    for role, items in (getattr(result, "explanations", {}) or {}).items():
+        for item in items:
+            lines.append(f"{role}: {item}")
+    return lines
+
+
+def angle_diff(a: float, b: float) -> float:
+    """Smallest signed difference of two angles in degrees."""
+    return (a - b + 180.0) % 360.0 - 180.0
+
+
+def heading_to(src: Sequence[float], dst: Sequence[float]) -> float:
+    """Heading in degrees from ``src`` to ``dst``."""
+    return math.degrees(math.atan2(dst[1] - src[1], dst[0] - src[0]))

@@ -1,0 +1,511 @@
+"""Scenario files (shared/spec/scenario.md, v1): load, validate, and locate problems.
+
+A scenario is one TOML file: the simulated world (ground truth), what the robot knows at
+the start (``[knowledge]``), and a list of ``[[steps]]`` with expectations. An invalid file
+is never half-run: :func:`load_scenario` collects every problem it finds and raises one
+:class:`~kbengine.errors.ScenarioError` whose lines read
+``FILE:LINE: field: what is wrong (what was expected)``.
+
+>>> text = 'name = "x"\\nseed = 1\\n[world]\\nsize = [4.0, 3.0]\\n[[steps]]\\nwait = 1.0\\n'
+>>> loads_scenario(text, "x.toml").steps[0].kind
+'wait'
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kbengine.errors import ScenarioError
+
+__all__ = [
+    "ACTION_KEYS",
+    "EXPECT_KEYS",
+    "STEP_STATUSES",
+    "Scenario",
+    "Step",
+    "load_scenario",
+    "loads_scenario",
+]
+
+NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
+
+#: The action keys of a step; each step has exactly one.
+ACTION_KEYS = ("say", "observe", "answer", "change", "wait")
+#: Keys that may stand beside the action key.
+STEP_EXTRA_KEYS = ("by", "point", "expect")
+#: Expectation keys (spec "Expectations").
+EXPECT_KEYS = ("status", "says", "grounded", "plan", "kb", "kb_not", "world", "world_not", "max_time")
+#: The values of ``expect.status``.
+STEP_STATUSES = ("done", "failed", "asked", "learned", "rejected", "not_understood")
+
+TOP_KEYS = ("name", "seed", "world", "knowledge", "steps", "description")
+WORLD_KEYS = ("size", "walls", "entities", "people", "robot", "sensors", "resolution")
+KNOWLEDGE_KEYS = ("classes", "known", "facts", "words")
+SENSOR_KEYS = (
+    "detection_rate",
+    "false_alarm_rate",
+    "size_error",
+    "pointing_error",
+    "word_error_rate",
+    "camera_range",
+    "camera_fov",
+)
+ENTITY_RELATION_KEYS = ("on", "in", "held_by")
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step of a scenario: exactly one action plus optional expectations.
+
+    ``kind`` is the action key (``say``, ``observe``, ``answer``, ``change``, ``wait``),
+    ``value`` its value; ``by`` the speaker, ``point`` a laser-pointer target (an entity
+    name or ``[x, y]``); ``line`` the line of the step's ``[[steps]]`` header.
+    """
+
+    index: int
+    kind: str
+    value: Any
+    by: str | None = None
+    point: str | tuple[float, float] | None = None
+    expect: Mapping[str, Any] = field(default_factory=dict)
+    line: int = 0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario: name, seed, the raw ``[world]`` and ``[knowledge]`` tables, steps."""
+
+    name: str
+    seed: int
+    world: Mapping[str, Any]
+    knowledge: Mapping[str, Any]
+    steps: tuple[Step, ...]
+    path: Path | None = None
+
+    @property
+    def first_person(self) -> str | None:
+        """The default speaker: the first ``[[world.people]]`` entry, if any."""
+        people = self.world.get("people") or []
+        return people[0]["name"] if people else None
+
+    def entity_names(self) -> list[str]:
+        """Every named thing of the world: entities, named walls, people."""
+        names = [e["name"] for e in self.world.get("entities", [])]
+        names += [w["name"] for w in self.world.get("walls", []) if "name" in w]
+        names += [p["name"] for p in self.world.get("people", [])]
+        return names
+
+
+class _Locator:
+    """Maps a field path such as ``("steps", 2, "expect", "status")`` to its line number.
+
+    tomllib does not report positions, so the source is scanned once for table headers
+    and keys; array-of-tables headers are counted so ``[[world.entities]]`` number 3 is
+    ``("world", "entities", 2)``.
+    """
+
+    _header = re.compile(r"^\s*(\[\[?)\s*([A-Za-z0-9_.\- \"']+?)\s*\]\]?\s*(#.*)?$")
+    _key = re.compile(r"^\s*([A-Za-z0-9_\-\"']+(?:\s*\.\s*[A-Za-z0-9_\-\"']+)*)\s*=")
+
+    def __init__(self, text: str) -> None:
+        self.lines: dict[tuple[Any, ...], int] = {}
+        counters: dict[tuple[str, ...], int] = {}
+        prefix: tuple[Any, ...] = ()
+        for number, line in enumerate(text.splitlines(), start=1):
+            header = self._header.match(line)
+            if header:
+                parts = tuple(p.strip().strip("\"'") for p in header.group(2).split("."))
+                if header.group(1) == "[[":
+                    index = counters.get(parts, -1) + 1
+                    counters[parts] = index
+                    # sub-tables of the current array element get its index
+                    prefix = self._resolve(parts[:-1], counters) + (parts[-1], index)
+                else:
+                    prefix = self._resolve(parts, counters)
+                self.lines.setdefault(prefix, number)
+                continue
+            key = self._key.match(line)
+            if key:
+                parts = tuple(p.strip().strip("\"'") for p in key.group(1).split("."))
+                self.lines.setdefault(prefix + parts, number)
+
+    @staticmethod
+    def _resolve(parts: tuple[str, ...], counters: Mapping[tuple[str, ...], int]) -> tuple[Any, ...]:
+        out: list[Any] = []
+        for i, part in enumerate(parts):
+            out.append(part)
+            if parts[: i + 1] in counters:
+                out.append(counters[parts[: i + 1]])
+        return tuple(out)
+
+    def line(self, path: tuple[Any, ...]) -> int:
+        """The line of the longest known prefix of ``path`` (1 when nothing matches)."""
+        for end in range(len(path), 0, -1):
+            if path[:end] in self.lines:
+                return self.lines[path[:end]]
+        return 1
+
+
+def _field_name(path: tuple[Any, ...]) -> str:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out or "(file)"
+
+
+class _Checker:
+    def __init__(self, filename: str, locator: _Locator) -> None:
+        self.filename = filename
+        self.locator = locator
+        self.problems: list[str] = []
+
+    def problem(self, path: tuple[Any, ...], what: str, expected: str) -> None:
+        line = self.locator.line(path)
+        self.problems.append(f"{self.filename}:{line}: {_field_name(path)}: {what} ({expected})")
+
+    # -- small type checks ---------------------------------------------------------------
+    def number(self, value: Any, path: tuple[Any, ...], *, low: float | None = None,
+               high: float | None = None) -> bool:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            self.problem(path, f"{value!r} is not a number", "a number")
+            return False
+        if (low is not None and value < low) or (high is not None and value > high):
+            self.problem(path, f"{value!r} is out of range", f"a number in [{low}, {high}]")
+            return False
+        return True
+
+    def point(self, value: Any, path: tuple[Any, ...], n: int = 2) -> bool:
+        if not isinstance(value, list) or len(value) != n:
+            self.problem(path, f"{value!r} is not a list of {n} numbers", f"[{', '.join('x y h'.split()[:n])}]")
+            return False
+        return all(self.number(v, path) for v in value)
+
+    def name(self, value: Any, path: tuple[Any, ...]) -> bool:
+        if not isinstance(value, str) or not NAME_RE.match(value):
+            self.problem(path, f"{value!r} is not a valid name", "an atom-like name [a-z][a-z0-9_]*")
+            return False
+        return True
+
+    def unknown_keys(self, table: Mapping[str, Any], allowed: Iterable[str], path: tuple[Any, ...]) -> None:
+        allowed = set(allowed)
+        for key in table:
+            if key not in allowed:
+                self.problem(path + (key,), "unknown key", "one of " + ", ".join(sorted(allowed)))
+
+
+def _check_world(c: _Checker, world: Any) -> set[str]:
+    names: set[str] = set()
+    if not isinstance(world, dict):
+        c.problem(("world",), "missing or not a table", "a [world] table")
+        return names
+    c.unknown_keys(world, WORLD_KEYS, ("world",))
+    if "size" not in world:
+        c.problem(("world",), "size is missing", "size = [width, height] in metres")
+    elif c.point(world["size"], ("world", "size")) and min(world["size"]) <= 0:
+        c.problem(("world", "size"), "a size must be positive", "width and height > 0")
+    for i, wall in enumerate(world.get("walls", [])):
+        path = ("world", "walls", i)
+        if not isinstance(wall, dict):
+            c.problem(path, "not a table", "[[world.walls]] with points")
+            continue
+        c.unknown_keys(wall, ("points", "name", "thickness"), path)
+        pts = wall.get("points")
+        if not isinstance(pts, list) or len(pts) < 2:
+            c.problem(path + ("points",), "missing or fewer than two points", "a polyline [[x, y], ...]")
+        else:
+            for p in pts:
+                c.point(p, path + ("points",))
+        if "name" in wall and c.name(wall["name"], path + ("name",)):
+            _add_name(c, names, wall["name"], path + ("name",))
+        if "thickness" in wall:
+            c.number(wall["thickness"], path + ("thickness",), low=0.001)
+    entities = world.get("entities", [])
+    for i, ent in enumerate(entities):
+        path = ("world", "entities", i)
+        if not isinstance(ent, dict):
+            c.problem(path, "not a table", "[[world.entities]]")
+            continue
+        if "name" not in ent:
+            c.problem(path, "name is missing", "a unique name")
+        elif c.name(ent["name"], path + ("name",)):
+            _add_name(c, names, ent["name"], path + ("name",))
+        if "class" not in ent:
+            c.problem(path, "class is missing", "a class name such as platform")
+        else:
+            c.name(ent["class"], path + ("class",))
+        placements = [k for k in ("center", "polygon", *ENTITY_RELATION_KEYS) if k in ent]
+        if not placements:
+            c.problem(path, "no placement", "one of center, polygon, on, in, held_by")
+        if "center" in ent:
+            c.point(ent["center"], path + ("center",))
+        if "size" in ent and c.point(ent["size"], path + ("size",)) and min(ent["size"]) <= 0:
+            c.problem(path + ("size",), "a size must be positive", "[width, depth] > 0")
+        if "heading" in ent:
+            c.number(ent["heading"], path + ("heading",))
+        if "polygon" in ent:
+            poly = ent["polygon"]
+            if not isinstance(poly, list) or len(poly) < 3:
+                c.problem(path + ("polygon",), "fewer than three points", "[[x, y], ...] with 3+ points")
+            else:
+                for p in poly:
+                    c.point(p, path + ("polygon",))
+        relations = [k for k in ENTITY_RELATION_KEYS if k in ent]
+        if len(relations) > 1:
+            c.problem(path + (relations[1],), "more than one of on/in/held_by", "at most one")
+    people = world.get("people", [])
+    for i, person in enumerate(people):
+        path = ("world", "people", i)
+        if not isinstance(person, dict):
+            c.problem(path, "not a table", "[[world.people]]")
+            continue
+        c.unknown_keys(person, ("name", "pose", "attention", "class"), path)
+        if "name" not in person:
+            c.problem(path, "name is missing", "a unique name")
+        elif c.name(person["name"], path + ("name",)):
+            _add_name(c, names, person["name"], path + ("name",))
+        if "pose" not in person:
+            c.problem(path, "pose is missing", "pose = [x, y, heading]")
+        else:
+            c.point(person["pose"], path + ("pose",), 3)
+        if "attention" in person and not isinstance(person["attention"], bool):
+            c.problem(path + ("attention",), f"{person['attention']!r} is not a boolean", "true or false")
+    robot = world.get("robot")
+    if robot is not None:
+        if not isinstance(robot, dict):
+            c.problem(("world", "robot"), "not a table", "[world.robot] with pose")
+        else:
+            c.unknown_keys(robot, ("pose", "radius"), ("world", "robot"))
+            if "pose" in robot:
+                c.point(robot["pose"], ("world", "robot", "pose"), 3)
+    sensors = world.get("sensors")
+    if sensors is not None:
+        if not isinstance(sensors, dict):
+            c.problem(("world", "sensors"), "not a table", "[world.sensors]")
+        else:
+            c.unknown_keys(sensors, SENSOR_KEYS, ("world", "sensors"))
+            for key in ("detection_rate", "false_alarm_rate", "word_error_rate"):
+                if key in sensors:
+                    c.number(sensors[key], ("world", "sensors", key), low=0.0, high=1.0)
+            for key in ("size_error", "pointing_error", "camera_range", "camera_fov"):
+                if key in sensors:
+                    c.number(sensors[key], ("world", "sensors", key), low=0.0)
+    # relations must name existing things
+    for i, ent in enumerate(entities):
+        if not isinstance(ent, dict):
+            continue
+        for key in ENTITY_RELATION_KEYS:
+            if key in ent and ent[key] not in names:
+                c.problem(("world", "entities", i, key), f"{ent[key]!r} is not in the world",
+                          "the name of an entity or person")
+    return names
+
+
+def _add_name(c: _Checker, names: set[str], name: str, path: tuple[Any, ...]) -> None:
+    if name in names:
+        c.problem(path, f"{name!r} is used twice", "unique names")
+    names.add(name)
+
+
+def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
+    if knowledge is None:
+        return
+    if not isinstance(knowledge, dict):
+        c.problem(("knowledge",), "not a table", "a [knowledge] table")
+        return
+    c.unknown_keys(knowledge, KNOWLEDGE_KEYS, ("knowledge",))
+    for pair in knowledge.get("classes", []):
+        if (not isinstance(pair, list) or len(pair) != 2
+                or not all(isinstance(x, str) and NAME_RE.match(x) for x in pair)):
+            c.problem(("knowledge", "classes"), f"{pair!r} is not a [child, parent] pair",
+                      "[[child, parent], ...] of class names")
+    known = knowledge.get("known", [])
+    if known != "all":
+        if not isinstance(known, list):
+            c.problem(("knowledge", "known"), f"{known!r} is not a list", '"all" or a list of names')
+        else:
+            for name in known:
+                if name not in names:
+                    c.problem(("knowledge", "known"), f"{name!r} is not in the world",
+                              "names of world entities")
+    facts = knowledge.get("facts", [])
+    if not isinstance(facts, list) or not all(isinstance(f, str) for f in facts):
+        c.problem(("knowledge", "facts"), "not a list of strings", '["pred(a, b)", ...] in Prolog syntax')
+    words = knowledge.get("words", {})
+    if not isinstance(words, dict):
+        c.problem(("knowledge", "words"), "not a table", "{ target = [word, ...] }")
+    else:
+        for target, refs in words.items():
+            if not isinstance(refs, list) or not all(isinstance(w, str) and w.strip() for w in refs):
+                c.problem(("knowledge", "words", target), "not a list of words", '["word", ...]')
+
+
+def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> list[Step]:
+    out: list[Step] = []
+    if steps is None:
+        return out
+    if not isinstance(steps, list):
+        c.problem(("steps",), "not an array of tables", "[[steps]] entries")
+        return out
+    for i, raw in enumerate(steps):
+        path = ("steps", i)
+        if not isinstance(raw, dict):
+            c.problem(path, "not a table", "[[steps]]")
+            continue
+        c.unknown_keys(raw, ACTION_KEYS + STEP_EXTRA_KEYS, path)
+        actions = [k for k in ACTION_KEYS if k in raw]
+        if len(actions) != 1:
+            what = "no action" if not actions else "several actions: " + ", ".join(actions)
+            c.problem(path, what, "exactly one of " + ", ".join(ACTION_KEYS))
+            continue
+        kind = actions[0]
+        value = raw[kind]
+        ok = True
+        if kind in ("say", "answer"):
+            if not isinstance(value, str) or not value.strip():
+                c.problem(path + (kind,), f"{value!r} is not a sentence", "a non-empty string")
+                ok = False
+        elif kind == "observe":
+            if value is not True:
+                c.problem(path + (kind,), f"{value!r}", "observe = true")
+                ok = False
+        elif kind == "wait":
+            ok = c.number(value, path + (kind,), low=0.0)
+        elif kind == "change":
+            ok = _check_change(c, value, path + (kind,), names, people)
+        by = raw.get("by")
+        if by is not None and by not in people:
+            c.problem(path + ("by",), f"{by!r} is not a person of the world", "a [[world.people]] name")
+            ok = False
+        point = raw.get("point")
+        if point is not None:
+            if kind != "say":
+                c.problem(path + ("point",), "point goes with say", "say + point")
+                ok = False
+            elif isinstance(point, str):
+                if point not in names:
+                    c.problem(path + ("point",), f"{point!r} is not in the world", "an entity name or [x, y]")
+                    ok = False
+            elif not c.point(point, path + ("point",)):
+                ok = False
+            else:
+                point = (float(point[0]), float(point[1]))
+        expect = raw.get("expect", {})
+        if not isinstance(expect, dict):
+            c.problem(path + ("expect",), "not a table", "[steps.expect]")
+            ok = False
+        else:
+            ok = _check_expect(c, expect, path + ("expect",)) and ok
+        if ok:
+            out.append(Step(index=i, kind=kind, value=value, by=by, point=point, expect=expect,
+                            line=c.locator.line(path)))
+    return out
+
+
+def _check_change(c: _Checker, value: Any, path: tuple[Any, ...], names: set[str], people: set[str]) -> bool:
+    if not isinstance(value, dict):
+        c.problem(path, "not a table", "{ move = X, to = Y } or { remove = X } or { person = P, attention = B }")
+        return False
+    if "move" in value:
+        c.unknown_keys(value, ("move", "to", "relation"), path)
+        if value["move"] not in names:
+            c.problem(path + ("move",), f"{value['move']!r} is not in the world", "an entity name")
+            return False
+        if value.get("to") not in names and not (isinstance(value.get("to"), list)):
+            c.problem(path + ("to",), f"{value.get('to')!r} is not in the world", "a support, container, person or [x, y]")
+            return False
+        if value.get("relation", "on") not in ("on", "in", "held_by"):
+            c.problem(path + ("relation",), f"{value['relation']!r}", "on, in or held_by")
+            return False
+        return True
+    if "remove" in value:
+        c.unknown_keys(value, ("remove",), path)
+        if value["remove"] not in names:
+            c.problem(path + ("remove",), f"{value['remove']!r} is not in the world", "an entity name")
+            return False
+        return True
+    if "person" in value:
+        c.unknown_keys(value, ("person", "attention", "after"), path)
+        if value["person"] not in people:
+            c.problem(path + ("person",), f"{value['person']!r} is not a person", "a [[world.people]] name")
+            return False
+        if not isinstance(value.get("attention"), bool):
+            c.problem(path + ("attention",), "missing or not a boolean", "attention = true|false")
+            return False
+        if "after" in value:
+            return c.number(value["after"], path + ("after",), low=0.0)
+        return True
+    c.problem(path, "unknown change", "move/to, remove, or person/attention")
+    return False
+
+
+def _check_expect(c: _Checker, expect: Mapping[str, Any], path: tuple[Any, ...]) -> bool:
+    before = len(c.problems)
+    c.unknown_keys(expect, EXPECT_KEYS, path)
+    if "status" in expect and expect["status"] not in STEP_STATUSES:
+        c.problem(path + ("status",), f"{expect['status']!r} is not a status", "one of " + ", ".join(STEP_STATUSES))
+    if "says" in expect and not isinstance(expect["says"], str):
+        c.problem(path + ("says",), "not a string", "a text the reply contains")
+    if "grounded" in expect:
+        g = expect["grounded"]
+        if not isinstance(g, dict) or not all(isinstance(v, str) for v in g.values()):
+            c.problem(path + ("grounded",), "not a table of names", "{ Role = \"entity\" }")
+    for key in ("plan", "kb", "kb_not", "world", "world_not"):
+        if key in expect:
+            v = expect[key]
+            if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
+                c.problem(path + (key,), "not a list of strings", f'{key} = ["...", ...]')
+    if "max_time" in expect:
+        c.number(expect["max_time"], path + ("max_time",), low=0.0)
+    return len(c.problems) == before
+
+
+def _line_of(problem: str) -> int:
+    match = re.match(r"^.*?:(\d+): ", problem)
+    return int(match.group(1)) if match else 0
+
+
+def loads_scenario(text: str, filename: str = "<scenario>") -> Scenario:
+    """Parse and validate scenario text; raise :class:`ScenarioError` listing every problem."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        message = str(exc)
+        match = re.search(r"at line (\d+)", message)
+        line = match.group(1) if match else "1"
+        reason = re.sub(r"\s*\(at line \d+, column \d+\)", "", message)
+        raise ScenarioError([f"{filename}:{line}: (file): invalid TOML: {reason} (TOML syntax)"]) from None
+    checker = _Checker(filename, _Locator(text))
+    checker.unknown_keys(data, TOP_KEYS, ())
+    name = data.get("name", Path(filename).stem)
+    if not isinstance(name, str):
+        checker.problem(("name",), f"{name!r} is not a string", "a title")
+    seed = data.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        checker.problem(("seed",), f"{seed!r} is not an integer", "an integer seed")
+        seed = 0
+    world = data.get("world")
+    names = _check_world(checker, world)
+    people = {p["name"] for p in (world or {}).get("people", []) if isinstance(p, dict) and "name" in p}
+    knowledge = data.get("knowledge", {})
+    _check_knowledge(checker, knowledge, names)
+    steps = _check_steps(checker, data.get("steps"), names, people)
+    if checker.problems:
+        raise ScenarioError(sorted(checker.problems, key=_line_of))
+    return Scenario(name=str(name), seed=int(seed), world=world or {}, knowledge=knowledge or {},
+                    steps=tuple(steps), path=Path(filename))
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; raise :class:`ScenarioError` on any problem."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError([f"{path}:1: (file): cannot read the file: {exc} (a readable UTF-8 TOML file)"]) from None
+    scenario = loads_scenario(text, str(path))
+    return Scenario(scenario.name, scenario.seed, scenario.world, scenario.knowledge, scenario.steps, path)

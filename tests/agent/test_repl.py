@@ -1,0 +1,104 @@
+"""The console (``sandy repl``): never crashes on a line, answers questions inline,
+persists the KB, and works through a real pseudo-terminal."""
+
+from __future__ import annotations
+
+import io
+import sys
+from pathlib import Path
+
+import pexpect
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from rich.console import Console
+
+from kbengine.repl import COMMANDS, Console_
+
+ROOT = Path(__file__).resolve().parents[2]
+SPATIAL = str(ROOT / "scenarios" / "spatial.toml")
+
+
+@pytest.fixture(scope="module")
+def console(tmp_path_factory: pytest.TempPathFactory) -> Console_:
+    out = Console(file=io.StringIO(), width=120, color_system=None)
+    return Console_(SPATIAL, out=out, kb_dir=None)
+
+
+def output_of(console: Console_) -> str:
+    stream = console.out.file
+    text = stream.getvalue()
+    stream.seek(0)
+    stream.truncate()
+    return text
+
+
+def test_help_lists_every_console_command(console: Console_) -> None:
+    assert console.handle(":help")
+    text = output_of(console)
+    for name in COMMANDS:
+        assert name in text
+
+
+def test_a_clarification_question_is_answered_on_the_next_line(console: Console_) -> None:
+    console.handle("go to the platform")
+    text = output_of(console)
+    assert "asked" in text and console.robot.pending is not None
+    console.handle("the one next to the wall")
+    text = output_of(console)
+    assert console.robot.pending is None
+    assert "done" in text
+    assert console.robot.world.holds("near(robot, platform_a)")
+
+
+def test_quit_ends_the_loop(console: Console_) -> None:
+    assert console.handle(":quit") is False
+
+
+LINES = st.one_of(
+    st.text(max_size=60),
+    st.sampled_from(list(COMMANDS)).flatmap(lambda c: st.text(max_size=20).map(lambda t: f"{c} {t}")),
+    st.sampled_from(["go to the", "bring me", ":point", ":ask foo(", ":kb )", "this is", "'", "\"", "\\"]),
+)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(line=LINES)
+def test_no_input_line_crashes_the_console(console: Console_, line: str) -> None:
+    if line.strip().split(" ")[0] in (":quit", ":q", ":exit", ":load"):
+        return
+    assert console.handle(line) is True
+    text = output_of(console)
+    assert "internal error" not in text, (line, text)
+
+
+@pytest.mark.slow
+def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
+    kb_dir = tmp_path / "kb"
+    env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": "dumb"}
+    child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
+                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+    child.expect("sandy> ")
+    for line in ["", "))) halt.", ":ask halt", ":kb", "flurbish the zork", ":world", "\x1b[A"]:
+        child.sendline(line)
+        child.expect("sandy> ")
+    child.sendline("this is the red platform")  # a statement without pointing
+    child.expect("sandy> ")
+    child.sendline("go to the yellow platform next to the wall")
+    child.expect("done", timeout=300)
+    child.expect("sandy> ")
+    child.sendcontrol("d")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    # the KB persisted: a new session resumes with the learned colour
+    child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
+                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+    child.expect("resumed")
+    child.expect("sandy> ")
+    child.sendline(":ask color(platform_a, C)")
+    child.expect("C = yellow")
+    child.sendline(":quit")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
