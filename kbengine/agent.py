@@ -203,7 +203,7 @@ class Robot:
     def do_step(self, step: Step) -> StepOutcome:
         """Play one scenario step and return what happened."""
         start = self.world.time
-        self.trace.write("step", start, index=step.index, kind=step.kind, value=step.value)
+        self.trace.write("step", start, index=step.index, step=step.kind, value=step.value)
         if step.kind == "say":
             speaker = step.by or self.scenario.first_person
             if step.point is not None:
@@ -349,10 +349,7 @@ class Robot:
         roles = dict(result.roles)
         hypothetical = dict(getattr(result, "hypothetical", {}) or {})
         self._introduce_hypotheticals(hypothetical)
-        goals_by_frame = [g for g in (self.goals_for(frame, roles, speaker) for frame in frames) if g]
-        if not goals_by_frame:
-            goals_by_frame = [self.goals_for(None, roles, speaker)]
-        goals_by_frame = [g for g in goals_by_frame if g]
+        goals_by_frame = self._goals_of_result(result, frames, speaker)
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
             return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
@@ -372,6 +369,45 @@ class Robot:
         reply = "Done."
         self.narrate("Sandy: done.")
         return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+
+    def plan_only(self, text: str, *, speaker: str | None) -> dict[str, Any]:
+        """Parse, ground and plan ``text`` without executing anything (``sandy plan``).
+
+        Returns the grounding result, the goals, the planner's result and the compiled
+        Petri Net Plan (``None`` where a stage did not get that far).
+        """
+        self.lexicon = Lexicon.from_kb(self.kb)
+        parsed = parse(text, self.lexicon)
+        self._refresh_dynamic_geometry()
+        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+                                      use_qsr=self.use_qsr, robot="robot")
+        out: dict[str, Any] = {"parse": parsed, "grounding": result, "goals": [], "plan": None, "net": None}
+        status = getattr(result.status, "value", str(result.status)).lower()
+        if status not in ("grounded", "unknown") or not result.roles:
+            return out
+        self._introduce_hypotheticals(dict(getattr(result, "hypothetical", {}) or {}))
+        goals = [g for gs in self._goals_of_result(result, list(parsed.frames), speaker) for g in gs]
+        out["goals"] = goals
+        if not goals:
+            return out
+        snapshot = self.snapshot()
+        self.last_snapshot, self.last_goals = snapshot, goals
+        plan = planner.solve(snapshot, goals, timeout=20.0)
+        out["plan"] = plan
+        if plan.status.name == "SOLVED":
+            net = pnp.compile_plan([planner.format_action(a) for a in plan.actions], pnp.default_rules())
+            self.last_net = net
+            out["net"] = net
+        return out
+
+    def _goals_of_result(self, result: Any, frames: Sequence[Any], speaker: str | None) -> list[list[tuple[str, ...]]]:
+        """One goal list per grounded frame (a coordinated command has several)."""
+        grounded_frames = list(getattr(result, "frames", []) or [])
+        if grounded_frames:
+            goals = [self.goals_for(f, dict(f.roles), speaker) for f in grounded_frames]
+        else:
+            goals = [self.goals_for(f, dict(result.roles), speaker) for f in frames]
+        return [g for g in goals if g]
 
     def _introduce_hypotheticals(self, hypothetical: Mapping[str, str]) -> None:
         """An object of a known class the robot has not seen yet enters the KB as a placeholder."""

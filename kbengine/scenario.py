@@ -330,8 +330,8 @@ def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
         else:
             for name in known:
                 if name not in names:
-                    c.problem(("knowledge", "known"), f"{name!r} is not in the world",
-                              "names of world entities")
+                    c.problem(("knowledge", "known"), f"{name!r} is not an entity of the world",
+                              "names of world entities and named walls; people are always known")
     facts = knowledge.get("facts", [])
     if not isinstance(facts, list) or not all(isinstance(f, str) for f in facts):
         c.problem(("knowledge", "facts"), "not a list of strings", '["pred(a, b)", ...] in Prolog syntax')
@@ -492,7 +492,7 @@ def loads_scenario(text: str, filename: str = "<scenario>") -> Scenario:
     names = _check_world(checker, world)
     people = {p["name"] for p in (world or {}).get("people", []) if isinstance(p, dict) and "name" in p}
     knowledge = data.get("knowledge", {})
-    _check_knowledge(checker, knowledge, names)
+    _check_knowledge(checker, knowledge, names - people)  # people are always known
     steps = _check_steps(checker, data.get("steps"), names, people)
     if checker.problems:
         raise ScenarioError(sorted(checker.problems, key=_line_of))
