@@ -138,6 +138,7 @@ class Robot:
 
             self.affordances = AffordanceLibrary.default(seed=self.seed)
         self.geometry: dict[str, qsr.Region] = {}
+        self.smap: Any = None
         self.pending: _Pending | None = None
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
@@ -253,25 +254,126 @@ class Robot:
         return CommandOutcome("done", text)
 
     # ------------------------------------------------------------------ perception (Alg. 2, 3)
+    def _semantic_map(self) -> Any:
+        """The semantic map SM = (R, M, P) over the robot's KB, made on first use."""
+        if self.smap is None:
+            from kbengine.semantic_map import EntityGeometry, SemanticMap
+
+            self.smap = SemanticMap(self.kb)
+            for name, region in self.geometry.items():
+                if name == "robot":
+                    continue
+                cls = self.kb.class_of(name) or "thing"
+                self.smap.put_geometry(EntityGeometry(name, cls, region.geometry, region.heading,
+                                                      source="known", time=self.world.time))
+        return self.smap
+
+    def _map_events(self, events: Sequence[Any]) -> list[Any]:
+        """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map."""
+        from kbengine.mapping import MappingConfig, Recovery, phi_ism
+
+        sm = self._semantic_map()
+        config = MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES)
+        results = phi_ism(sm, list(events), config=config)
+        regions = sm.regions()
+        for result in results:
+            if result.committed and result.entity in regions:
+                self.geometry[result.entity] = regions[result.entity]
+        self.lexicon = Lexicon.from_kb(self.kb)
+        return results
+
     def label(self, text: str, point: str | Sequence[float], *, speaker: str | None) -> CommandOutcome:
         """Speech plus laser pointing (Alg. 2): an event labelling the segmented object."""
-        from kbengine import mapping
+        from kbengine.events import footprint, speech_pointing_event
 
         heard = self.world.speech(text, self.rng)
-        spot = self.world.pointer_spot(point, self.rng)
+        spot = self.world.pointer_spot(point if isinstance(point, str) else tuple(point), self.rng)
         detection = self.world.segment_at(spot)
         self.narrate(f"{speaker or 'someone'} points at ({spot[0]:.2f}, {spot[1]:.2f}) and says: {heard!r}")
         if detection is None:
             return CommandOutcome("failed", "I see nothing where you point.", failures=["nothing segmented"])
-        result = mapping.label_event(self, heard, detection, spot)
-        return result
+        shape = footprint(detection.center, detection.size, detection.heading)
+        event = speech_pointing_event(self._semantic_map(), heard, shape, spot=spot, time=self.world.time,
+                                      heading=detection.heading)
+        if event is None:
+            return CommandOutcome("not_understood", "I did not catch what it is.")
+        if detection.truth:  # the simulator's data association: the segment is that entity
+            from dataclasses import replace as _replace
+
+            event = _replace(event, entity=detection.truth)
+        self.trace.write("event", self.world.time, label=event.label, source=event.source, entity=event.entity)
+        (result,) = self._map_events([event])
+        return self._mapping_outcome([result])
 
     def observe(self) -> CommandOutcome:
-        """Look around from here (Alg. 3): recognition events for objects of known classes."""
-        from kbengine import mapping
+        """Look around from here (Alg. 3): recognition events for objects of known classes.
 
-        detections = self.world.camera(self.rng)
-        return mapping.recognition_events(self, detections)
+        A class is *known* to the recogniser once the robot has at least one instance of
+        it (thesis 6.1.1: until an object has been learned the robot cannot categorise it).
+        """
+        from dataclasses import replace as _replace
+
+        from kbengine.events import Recognition, footprint, recognition_events
+
+        detections = self.look_around()
+        known_classes = {self.kb.class_of(n) for n in self.kb.instances()}
+        recs, truths = [], []
+        for det in detections:
+            if det.cls not in known_classes:
+                continue
+            recs.append(Recognition(det.cls, footprint(det.center, det.size, det.heading), det.heading))
+            truths.append(det.truth)
+        events = recognition_events(self._semantic_map(), recs, time=self.world.time)
+        events = [_replace(e, entity=t) if t else e for e, t in zip(events, truths)]
+        self.narrate(f"Sandy looks around: {len(detections)} things in view, "
+                     f"{len(events)} of classes it knows")
+        if not events:
+            return CommandOutcome("done", "I see nothing new that I know.")
+        for e in events:
+            self.trace.write("event", self.world.time, label=e.label, source=e.source, entity=e.entity)
+        return self._mapping_outcome(self._map_events(events))
+
+    def look_around(self, views: int = 8, seconds_per_view: float = 0.75) -> list[Any]:
+        """Turn in place through ``views`` headings, taking a camera view at each.
+
+        Detections of the same thing from several views are merged (by identity, or by
+        position for false alarms).
+        """
+        x, y, h0 = self.world.robot.pose
+        seen: dict[Any, Any] = {}
+        for k in range(views):
+            self.world.set_robot_pose((x, y, h0 + k * 360.0 / views))
+            self.wait(seconds_per_view)
+            for det in self.world.camera(self.rng):
+                key = det.truth or (round(det.center[0], 1), round(det.center[1], 1), det.cls)
+                seen.setdefault(key, det)
+        self.world.set_robot_pose((x, y, h0))
+        return list(seen.values())
+
+    def _mapping_outcome(self, results: Sequence[Any]) -> CommandOutcome:
+        learned, rejected, unmatched = [], [], []
+        for r in results:
+            status = r.status.value if hasattr(r.status, "value") else str(r.status)
+            if r.committed:
+                learned.append(r)
+                facts = ", ".join(_fmt_fact(f) for f in r.facts if f[0] not in ("pose", "extent", "cell", "cells", "in_cell"))
+                self.narrate(f"Sandy maps {r.entity} ({r.cls}){': ' + facts if facts else ''}")
+            elif status in ("rejected", "asked"):
+                rejected.append(r)
+                self.narrate(f"Sandy rejects the event {r.event.label!r}: "
+                             + "; ".join(getattr(v, "message", str(v)) for v in r.violations))
+            else:
+                unmatched.append(r)
+                self.narrate(f"Sandy does not know what {r.event.label!r} is"
+                             + (f" (unknown: {', '.join(r.unknown_words)})" if r.unknown_words else ""))
+        if learned:
+            names = ", ".join(sorted({str(r.entity) for r in learned}))
+            return CommandOutcome("learned", f"I see. Now I know {names}.")
+        if rejected:
+            why = "; ".join(getattr(v, "message", str(v)) for r in rejected for v in r.violations)
+            return CommandOutcome("rejected", f"That contradicts what I know: {why}")
+        words = ", ".join(w for r in unmatched for w in r.unknown_words)
+        return CommandOutcome("not_understood", f"I do not know what that is{': ' + words if words else '.'}")
 
     # ------------------------------------------------------------------ language
     def hear(self, text: str, *, speaker: str | None) -> CommandOutcome:
@@ -580,29 +682,49 @@ class Robot:
             self.narrate(f"Sandy revises its beliefs: {relation}({obj}, {place})")
 
     def _identify(self, placeholder: str, found: str, place: str) -> None:
-        """A searched-for object was seen: bind the placeholder to the recognised entity."""
+        """A searched-for object was seen: bind the placeholder to the recognised entity.
+
+        Every fact about the placeholder (what a command taught about it, where the robot
+        already looked) is carried over to the entity, in one transaction.
+        """
         kb = self.kb
         relation = "in" if self._is_container(place) else "on"
-        cls_row = kb.ask_one("instance_of", placeholder, _var("C"))
-        with kb.transaction() as tx:
-            if found != placeholder:
-                truth_cls = self.world.entities[found].cls if found in self.world.entities else None
-                if cls_row:
-                    tx.retract("instance_of", placeholder, cls_row["C"])
-                for pred in ("not_on", "not_in"):
-                    for row in kb.ask(pred, placeholder, _var("P")):
-                        tx.retract(pred, placeholder, row["P"])
-                        tx.tell(pred, found, row["P"])
-                if not kb.holds("instance_of", found, _var("C")):
-                    tx.tell("instance_of", found, truth_cls or (cls_row["C"] if cls_row else "object"))
-                self.alias[placeholder] = found
-            _retract_location(kb, tx, found)
-            tx.tell(relation, found, place)
+        changes: list[tuple[str, str, tuple[Any, ...]]] = []
+        if found != placeholder:
+            truth_cls = self.world.entities[found].cls if found in self.world.entities else None
+            known_already = kb.holds("instance_of", found, _var("C"))
+            for pred, args in kb.facts():
+                if placeholder not in args:
+                    continue
+                changes.append(("retract", pred, tuple(args)))
+                if pred == "instance_of" and (known_already or truth_cls):
+                    continue
+                changes.append(("tell", pred, tuple(found if a == placeholder else a for a in args)))
+            if not known_already and truth_cls:
+                changes.append(("tell", "instance_of", (found, truth_cls)))
+            self.alias[placeholder] = found
+        for pred in ("on", "in", "held_by", "maybe_on", "maybe_in"):
+            for row in kb.ask(pred, found, _var("S")):
+                changes.append(("retract", pred, (found, row["S"])))
+        changes.append(("tell", relation, (found, place)))
+        self._commit(changes, f"identify {placeholder} as {found}")
         region = self._true_region(found)
         if region is not None:
             self.geometry[found] = region
-        self.narrate(f"Sandy sees {found} {relation} {place}")
+        self.narrate(f"Sandy sees {found} {relation} {place}"
+                     + (f" (the {placeholder} it was looking for)" if found != placeholder else ""))
         self._revise_typicality(found, place)
+
+    def _commit(self, changes: Sequence[tuple[str, str, tuple[Any, ...]]], what: str) -> bool:
+        """Apply changes as one checked transaction; narrate the violations of a rollback."""
+        with self.kb.transaction() as tx:
+            for op, pred, args in changes:
+                (tx.tell if op == "tell" else tx.retract)(pred, *args)
+        result = tx.result
+        if result is not None and not result.committed:
+            self.narrate(f"Sandy could not {what}: " + "; ".join(v.message for v in result.violations))
+            return False
+        return True
 
     def _revise_typicality(self, obj: str, place: str) -> None:
         """Found elsewhere than usual (thesis 1.1): the owner misplaces such things."""
@@ -622,6 +744,34 @@ class Robot:
                 tx.tell("sometimes_stores", place, cls)
         self.narrate(f"Sandy learns that {owner or 'someone'} misplaces {cls.replace('_', ' ')}s: "
                      f"{place} sometimes holds them")
+
+    def _look_for(self, obj: str, place: str) -> str | None:
+        """Look at ``place`` with the camera for ``obj`` (or, for a placeholder, anything
+        of its class, with subsumption); return the name of what was recognised."""
+        from shapely.geometry import Point
+
+        row = self.kb.ask_one("instance_of", obj, _var("C"))
+        sought = str(row["C"]) if row else None
+        place_region = self.geometry.get(place) or self._true_region(place)
+        detections = list(self.world.camera(self.rng))
+        if self.world.has(place) and self.world.entity(place).is_container \
+                and self.world.holds(f"near(robot, {place})"):
+            # at a container the robot looks inside: what it holds is seen too
+            for name in self.world.contents(place):
+                ent = self.world.entity(name)
+                detections.append(sim2d.Detection(ent.cls, ent.center, ent.size, ent.heading, name))
+        for det in detections:
+            if place_region is not None and \
+                    place_region.geometry.distance(Point(det.center[0], det.center[1])) > 0.3:
+                continue
+            if det.truth == obj:
+                return obj
+            if sought and det.cls and (det.cls == sought or self.kb.subclass_of(det.cls, sought)):
+                if det.truth and det.truth != obj and self.kb.holds("instance_of", det.truth, _var("C")) \
+                        and det.truth not in self.alias.values():
+                    continue  # already known as another entity: not the one sought
+                return det.truth or obj
+        return None
 
     # ------------------------------------------------------------------ planning snapshot
     def _is_container(self, name: str) -> bool:
@@ -692,7 +842,9 @@ class _KBAction:
     """A situated sim2d action whose effects and failures flow back into the KB.
 
     The sim2d action is made lazily at ``start`` so that a placeholder identified by an
-    earlier search is already bound to the entity it turned out to be.
+    earlier search is already bound to the entity it turned out to be. A placeholder the
+    action needs but nobody has seen yet (the box a command said stands on platform A) is
+    resolved first: the robot goes to where it is believed to be and looks for it.
     """
 
     def __init__(self, robot: Robot, name: str, args: tuple[str, ...]) -> None:
@@ -701,13 +853,42 @@ class _KBAction:
         self.action_name = name
         self.args = args
         self.inner: Any = None
+        self.resolving: str | None = None
         self.failure_reason: str | None = None
         self.found: str | None = None
+        self.started = False
 
     def _resolved(self) -> tuple[str, ...]:
         return tuple(self.robot.alias.get(a, a) for a in self.args)
 
+    def _unseen(self) -> str | None:
+        """The first argument that must be seen before acting and has not been."""
+        args = self._resolved()
+        needed = args[1:] if self.action_name == "search" else args
+        for arg in needed:
+            if not self.robot.world.has(arg) and arg != "robot_start":
+                return arg
+        return None
+
     def start(self) -> None:
+        self._next()
+
+    def _next(self) -> Any:
+        """Start the resolution of the next unseen placeholder, or the action itself."""
+        unseen = self._unseen()
+        if unseen is not None:
+            support = self.robot._believed_support(unseen)
+            if support is None or not self.robot.world.has(support):
+                self.inner = None
+                self.failure_reason = f"I do not know where {unseen} is"
+                return sim2d.ActionStatus.FAILED
+            self.resolving = unseen
+            self.robot.narrate(f"Sandy goes to {support} to find {unseen}")
+            self.inner = sim2d.make_action(self.robot.world, "goto", (support,),
+                                           affordances=self.robot.affordances)
+            self.inner.start()
+            return sim2d.ActionStatus.RUNNING
+        self.resolving = None
         args = self._resolved()
         self.robot.on_action_start(self.action_name, args)
         if self.action_name == "search":
@@ -716,10 +897,31 @@ class _KBAction:
             self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
                                            affordances=self.robot.affordances)
         self.inner.start()
+        self.started = True
+        return sim2d.ActionStatus.RUNNING
 
     def step(self, dt: float) -> Any:
+        if self.inner is None:
+            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason or "failed")
+            return sim2d.ActionStatus.FAILED
         status = self.inner.step(dt)
         name = status.name if hasattr(status, "name") else str(status).upper()
+        if self.resolving is not None:
+            if name == "FAILED":
+                self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
+                self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason)
+                return status
+            if name == "SUCCEEDED":
+                placeholder = self.resolving
+                support = self.robot._believed_support(placeholder) or ""
+                found = self.robot._look_for(placeholder, support)
+                if found is None:
+                    self.failure_reason = f"no {placeholder} seen at {support}"
+                    self.robot.on_action_failure("search", (placeholder, support), self.failure_reason)
+                    return sim2d.ActionStatus.FAILED
+                self.robot._identify(placeholder, found, support)
+                return self._next()
+            return status
         if name == "SUCCEEDED":
             self.found = getattr(self.inner, "found", None)
             self.robot.on_action_success(self.action_name, self._resolved(), self)
@@ -765,22 +967,12 @@ class _SearchAction:
         self.elapsed += dt
         if self.elapsed < self.LOOK_TIME:
             return sim2d.ActionStatus.RUNNING
-        robot = self.robot
-        row = robot.kb.ask_one("instance_of", self.obj, _var("C"))
-        sought_cls = str(row["C"]) if row else None
-        place_region = robot.geometry.get(self.place) or robot._true_region(self.place)
-        for det in robot.world.camera(robot.rng):
-            if place_region is not None:
-                from shapely.geometry import Point
-
-                if place_region.geometry.distance(Point(det.center[0], det.center[1])) > 0.3:
-                    continue
-            if det.truth == self.obj or (
-                sought_cls and det.cls and (det.cls == sought_cls or robot.kb.subclass_of(det.cls, sought_cls))
-            ):
-                self.found = det.truth or self.obj
-                return sim2d.ActionStatus.SUCCEEDED
-        self.failure_reason = f"no {(sought_cls or self.obj).replace('_', ' ')} seen at {self.place}"
+        self.found = self.robot._look_for(self.obj, self.place)
+        if self.found is not None:
+            return sim2d.ActionStatus.SUCCEEDED
+        row = self.robot.kb.ask_one("instance_of", self.obj, _var("C"))
+        what = str(row["C"]) if row else self.obj
+        self.failure_reason = f"no {what.replace('_', ' ')} seen at {self.place}"
         return sim2d.ActionStatus.FAILED
 
     def interrupt(self) -> None:
