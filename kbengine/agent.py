@@ -341,13 +341,19 @@ class Robot:
         """
         x, y, h0 = self.world.robot.pose
         seen: dict[Any, Any] = {}
+        count: dict[Any, int] = {}
         for k in range(views):
             self.world.set_robot_pose((x, y, h0 + k * 360.0 / views))
             self.wait(seconds_per_view)
             for det in self.world.camera(self.rng):
-                key = det.truth or (round(det.center[0], 1), round(det.center[1], 1), det.cls)
+                key = det.truth or (round(det.center[0] * 2) / 2, round(det.center[1] * 2) / 2, det.cls)
                 seen.setdefault(key, det)
+                count[key] = count.get(key, 0) + 1
         self.world.set_robot_pose((x, y, h0))
+        if getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0:
+            # a detector with false alarms: keep what two views agree on (false alarms
+            # rarely repeat at the same place; real objects are seen from neighbouring views)
+            return [det for key, det in seen.items() if count[key] >= 2]
         return list(seen.values())
 
     def _mapping_outcome(self, results: Sequence[Any]) -> CommandOutcome:
@@ -385,7 +391,51 @@ class Robot:
             self.narrate(f"{speaker or 'someone'} says: {text!r}")
         self.lexicon = Lexicon.from_kb(self.kb)
         parsed = parse(heard, self.lexicon)
+        if getattr(parsed.status, "value", "") == "not_understood" and heard != text:
+            spotted = self._spot_motion(heard)
+            if spotted is not None:
+                parsed = spotted
         return self._understand(parsed, speaker=speaker, utterance=heard)
+
+    #: Words that tell a garbled utterance is about going somewhere.
+    MOTION_CUES = ("go", "move", "drive", "come", "front", "to")
+
+    def _spot_motion(self, heard: str) -> Any:
+        """Keyword spotting for a garbled utterance (speech noise, thesis 6.3.2).
+
+        When the grammar cannot read what was heard but it has a motion cue and names
+        exactly one known thing (a name, or a class with one known instance), the robot
+        takes it as "go in front of <that>" and says so; anything less sure stays not
+        understood, so the person repeats.
+        """
+        from kbengine.parser import Frame, ParseResult, ParseStatus, RefExpr
+
+        words = [w for w in heard.lower().replace(",", " ").split() if w]
+        if not any(w in self.MOTION_CUES for w in words):
+            return None
+        found: set[tuple[str, str]] = set()
+        for n in range(3, 0, -1):
+            for i in range(len(words) - n + 1):
+                entry = self.lexicon.lookup(tuple(words[i:i + n]))
+                if entry is not None and entry.kind in ("name", "class"):
+                    found.add((entry.kind, entry.target))
+        targets = set()
+        for kind, target in found:
+            if kind == "name":
+                targets.add(target)
+            else:
+                instances = [e for e in self.kb.instances(target) if e != "robot"]
+                if len(instances) == 1:
+                    targets.add(instances[0])
+                elif instances:
+                    return None  # "the table" among several: not sure enough
+        if len(targets) != 1:
+            return None
+        (target,) = targets
+        self.narrate(f"Sandy caught only part of it; it understands: go in front of {target}")
+        goal = RefExpr(text=target.replace("_", " "), name=target, determiner="the")
+        frame = Frame("Motion", "go", {"Goal": goal})
+        return ParseResult(heard, ParseStatus.PARSED, frames=[frame], readings=[[frame]])
 
     def answer(self, text: str) -> CommandOutcome:
         """The person's reply to the pending clarification question."""
@@ -418,6 +468,8 @@ class Robot:
             question = result.question or "Which one do you mean?"
             self.narrate(f"Sandy asks: {question}")
             return CommandOutcome("asked", question, grounded=roles)
+        if status == "unknown" and getattr(parsed, "unknown_words", None) and not result.learned:
+            status = "not_understood"  # a word nobody knows: say which, do nothing
         if status == "not_understood":
             reply = getattr(result, "message", None) or "Sorry, I did not understand."
             self.narrate(f"Sandy: {reply}")
