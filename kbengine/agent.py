@@ -149,6 +149,8 @@ class Robot:
         self._speaker: str | None = None
         self._failure: str | None = None
         self._load_knowledge(skip_knowledge)
+        if self.affordances is not None and not skip_knowledge:
+            self._store_affordances()
         self.lexicon = Lexicon.from_kb(self.kb)
 
     # ------------------------------------------------------------------ knowledge
@@ -156,14 +158,45 @@ class Robot:
         if not skip:  # a KB resumed from its journal already holds this knowledge
             world = self.scenario.world
             entities = [dict(e) for e in world.get("entities", [])]
-            entities += [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
-            self.kb.load_knowledge(dict(self.scenario.knowledge), entities=entities,
+            walls = [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
+            knowledge = dict(self.scenario.knowledge)
+            known = knowledge.get("known", [])
+            if isinstance(known, list):  # named walls are structure: always known
+                knowledge["known"] = list(known) + [w["name"] for w in walls if w["name"] not in known]
+            self.kb.load_knowledge(knowledge, entities=entities + walls,
                                    people=[dict(p) for p in world.get("people", [])])
         for name in self.kb.instances():
             region = self._true_region(name)
             if region is not None:
                 self.geometry[name] = region
         self.geometry["robot"] = self._robot_region()
+
+    def _store_affordances(self) -> None:
+        """Store the learned affordance models as Affordance instances of the KB.
+
+        Each model (its signature theta: priors, means, covariances; its descriptors
+        lambda when time-dependent) becomes an instance of class ``affordance`` attached
+        with ``has_affordance`` to the robot, the thing that can act on them; the
+        parameters are plain data, the same as ``AffordanceLibrary.to_dict()``.
+        """
+        models = self.affordances.to_dict()["models"]
+        changes = []
+        from kbengine.terms import Change
+
+        for name, model in sorted(models.items()):
+            inst = f"{name}_affordance"
+            changes.append(Change.tell("instance_of", inst, "affordance"))
+            changes.append(Change.tell("has_affordance", "robot", inst))
+            sig = model["signature"]
+            params = {"task": model["task"], "frame": model["frame"], "priors": sig["priors"],
+                      "means": sig["means"], "covariances": sig["covariances"],
+                      "time_dependent": "true" if model.get("descriptors") else "false"}
+            for key, value in params.items():
+                changes.append(Change.tell("prop", inst, key, value))
+        result = self.kb.apply(changes)
+        if not result.committed:
+            self.narrate("Sandy could not store its affordances: "
+                         + "; ".join(v.message for v in result.violations))
 
     def _true_region(self, name: str) -> qsr.Region | None:
         """The ground-truth geometry of a world thing as the robot perceives a mapped one."""
@@ -679,8 +712,26 @@ class Robot:
         return _KBAction(self, name, tuple(args))
 
     def on_action_start(self, name: str, args: tuple[str, ...]) -> None:
-        self.narrate(f"Sandy starts {name}({', '.join(args)})")
+        detail = ""
+        if self.affordances is not None and name in ("goto", "handover", "receive", "follow"):
+            try:
+                pose = self.affordances.best_pose(self.world, name, args)
+            except Exception:  # an affordance that cannot be evaluated: the action's default pose
+                pose = None
+            if pose is not None:
+                detail = f" -- the afforded pose is ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.0f}°)"
+        self.narrate(f"Sandy starts {name}({', '.join(args)}){detail}")
         self.trace.write("action", self.world.time, event="start", action=name, args=list(args))
+
+    def on_action_running(self, name: str, args: tuple[str, ...], notes: set[str]) -> None:
+        """Narrate what a running action waits for (once per action)."""
+        if name in ("handover", "receive") and len(args) == 2:
+            person = args[1]
+            if person in self.world.people and not self.world.people[person].attention \
+                    and self.world.holds(f"near(robot, {person})") and "attention" not in notes:
+                notes.add("attention")
+                front = "in front of" if self.world.in_front_of("robot", person) else "beside"
+                self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")
 
     def on_action_success(self, name: str, args: tuple[str, ...], action: Any) -> None:
         """Effects of a finished action enter the KB in one transaction."""
@@ -909,6 +960,7 @@ class _KBAction:
         self.failure_reason: str | None = None
         self.found: str | None = None
         self.started = False
+        self.notes: set[str] = set()
 
     def _resolved(self) -> tuple[str, ...]:
         return tuple(self.robot.alias.get(a, a) for a in self.args)
@@ -974,7 +1026,9 @@ class _KBAction:
                 self.robot._identify(placeholder, found, support)
                 return self._next()
             return status
-        if name == "SUCCEEDED":
+        if name == "RUNNING":
+            self.robot.on_action_running(self.action_name, self._resolved(), self.notes)
+        elif name == "SUCCEEDED":
             self.found = getattr(self.inner, "found", None)
             self.robot.on_action_success(self.action_name, self._resolved(), self)
         elif name == "FAILED":

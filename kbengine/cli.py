@@ -17,7 +17,8 @@ from kbengine.errors import KBError
 #: The command modules, in the order ``sandy --help`` lists them.
 COMMAND_MODULES = (
     "kbengine.commands.robot",  # demo, run, repl
-    "kbengine.commands.understand",  # parse, ground, plan
+    "kbengine.commands.understand",  # parse, ground
+    "kbengine.commands.plan",  # plan
     "kbengine.commands.qsr",  # qsr
     "kbengine.commands.pnp",  # pnp check|run|compile
     "kbengine.commands.map",  # map info|abstract|compare

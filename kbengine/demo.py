@@ -25,12 +25,19 @@ __all__ = ["run_demo"]
 def _beliefs(robot: Robot) -> list[str]:
     kb = robot.kb
     lines = []
+    affordances = []
     for name in sorted(kb.instances()):
-        row = kb.ask_one("instance_of", name, Var("C"))
-        cls = row["C"] if row else "?"
-        lines.append(f"  {name} is a {cls}")
+        cls = kb.class_of(name) or "?"
+        if cls == "affordance":
+            affordances.append(name.removesuffix("_affordance"))
+            continue
+        article = "an" if cls[0] in "aeiou" else "a"
+        lines.append(f"  {name} is {article} {cls.replace('_', ' ')}")
     for row in kb.ask("usually_stores", Var("P"), Var("C")):
-        lines.append(f"  {row['P']} usually stores {row['C']}s")
+        lines.append(f"  {row['P']} usually stores {str(row['C']).replace('_', ' ')}s")
+    if affordances:
+        lines.append(f"  it has learned affordances for: {', '.join(affordances)} "
+                     "(Gaussian mixtures fitted on demonstrations)")
     return lines
 
 

@@ -29,3 +29,22 @@ class ScenarioError(KBInputError):
     def __init__(self, problems: list[str]) -> None:
         super().__init__("\n".join(problems))
         self.problems = problems
+
+
+class KBSyntaxError(KBQueryError):
+    """A goal text given to the KB cannot be read as Prolog; carries Prolog's message."""
+
+
+class KBConsistencyError(KBValueError):
+    """A change was rolled back because it would make the KB inconsistent.
+
+    ``violations`` lists the :class:`kbengine.kb.Violation` objects, each in words.
+    """
+
+    def __init__(self, violations: list) -> None:
+        super().__init__("; ".join(str(v) for v in violations) or "inconsistent")
+        self.violations = violations
+
+
+class KBJournalError(KBError, OSError):
+    """A journal directory is unreadable or corrupt before its last record."""

@@ -1,10 +1,119 @@
-"""Subcommands: qsr (placeholder until implemented)."""
+"""Subcommand ``sandy qsr``: qualitative spatial relations of a scene or a QSRlib trace
+(spec/cli.md, "Parts on their own"; thesis 6.2.1). Thin: parses arguments, calls
+:mod:`qsr`, prints."""
 
-from kbengine.cli import not_yet
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+_DESCRIPTION = """\
+Qualitative spatial relations between boxes (thesis 3.1.2, 6.2.1).
+
+sandy qsr INPUT.json [--calculi LIST] [--json]
+  INPUT.json: {"objects": [{"name", "x", "y", "w", "l", "heading"?}], "options": {...}}
+  (box centre x, y; extents w along x and l along y; heading = front normal, degrees ccw
+  from +x). Relates every ordered pair (every ordered triple for ternary calculi).
+  Output: one line per pair "a,b: calc=rel ..." ("a,b,c: ..." for triples); with --json
+  one document {"relations": [{"a", "b", CALCULUS: relation, ...}, ...]}.
+  Default calculi: rcc8,cardir,ra,argd,intrinsic4 (or options.calculi).
+
+sandy qsr --qsrlib-csv FILE.csv --calculi rcc8 [--argd BANDS]
+  FILE.csv: QSRlib's CSV trace (header o1,x1,y1,w1,l1,o2,...; row k is time k.0).
+  Output: exactly QSRlib's golden-file format -- ONE JSON list of strings such as
+  "1.0,o1,o2,{'rcc8': 'dc'}" (one per time step and ordered pair, or triple for tpcc),
+  with NO trailing newline, so it diffs directly against dataN_<calculus>_defaults.txt:
+      diff <(sandy qsr --qsrlib-csv data2.csv --calculi rcc8) data2_rcc8_defaults.txt
+  Several binary calculi share one dict per line: {'rcc8': 'dc', 'cardir': 'ne'}.
+
+Calculi: {calculi}
+Exit codes: 0 ok, 2 invalid input or usage.
+"""
 
 
 def register(sub) -> None:
-    """Add the subcommands of this module to the ``sandy`` parser."""
-    p = sub.add_parser("qsr", help="qsr (not implemented yet)")
-    p.add_argument("rest", nargs="*")
-    p.set_defaults(func=not_yet("qsr"))
+    """Add ``sandy qsr`` to the ``sandy`` parser."""
+    from qsr import CALCULI
+
+    p = sub.add_parser(
+        "qsr",
+        help="qualitative spatial relations of a scene or a QSRlib CSV trace",
+        description=_DESCRIPTION.replace("{calculi}", ", ".join(CALCULI)),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("input", nargs="?", metavar="INPUT.json", help="scene file (JSON)")
+    p.add_argument("--qsrlib-csv", metavar="FILE.csv", help="a QSRlib CSV world trace")
+    p.add_argument(
+        "--calculi",
+        metavar="LIST",
+        help="comma-separated calculus ids (default for a scene: rcc8,cardir,ra,argd,intrinsic4; "
+        "required with --qsrlib-csv)",
+    )
+    p.add_argument(
+        "--argd",
+        metavar="BANDS",
+        help="argd distance bands name=threshold,... (default close=10,near=20,far=30,veryfar=40)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON document (scene mode)")
+    p.add_argument(
+        "--list", action="store_true", help="list the registered calculi and their relations"
+    )
+    p.set_defaults(func=run)
+
+
+def _fail(message: str) -> int:
+    print(f"sandy qsr: error: {message}", file=sys.stderr)
+    return 2
+
+
+def run(args: argparse.Namespace) -> int:
+    """Handler of ``sandy qsr``; returns the exit code."""
+    from qsr import QSRError
+    from qsr.distance import ArgdBands
+    from qsr.qsrlib import golden_text, read_qsrlib_csv
+    from qsr.scene import load_scene, scene_relations
+
+    if args.list:
+        from qsr import CALCULI
+
+        for c in CALCULI.values():
+            shown = ", ".join(c.relations) if len(c.relations) <= 25 else "X,Y (13 x 13 pairs)"
+            mark = " [QSRlib]" if c.qsrlib else ""
+            print(f"{c.id} ({c.arity}-ary){mark}: {c.summary} -- see {c.documented_in}")
+            print(f"    {shown}")
+        return 0
+    calculi = None
+    if args.calculi is not None:
+        calculi = [c.strip() for c in args.calculi.split(",") if c.strip()]
+        if not calculi:
+            return _fail("--calculi: give at least one calculus id")
+    try:
+        bands = ArgdBands.parse(args.argd) if args.argd is not None else None
+        if args.qsrlib_csv is not None:
+            if args.input is not None:
+                return _fail("give either INPUT.json or --qsrlib-csv FILE.csv, not both")
+            if calculi is None:
+                return _fail("--qsrlib-csv needs --calculi (e.g. --calculi rcc8)")
+            trace = read_qsrlib_csv(args.qsrlib_csv)
+            params = {"argd": {"argd": bands}} if bands is not None else {}
+            sys.stdout.write(golden_text(trace, calculi, params))
+            sys.stdout.flush()
+            return 0
+        if args.input is None:
+            return _fail("give INPUT.json or --qsrlib-csv FILE.csv (see sandy qsr --help)")
+        objs, options = load_scene(args.input)
+        if bands is not None:
+            options["argd"] = dict(zip(bands.names, bands.thresholds))
+        doc = scene_relations(objs, calculi, options)
+    except QSRError as exc:
+        return _fail(str(exc))
+    if args.json:
+        print(json.dumps(doc))
+        return 0
+    for entry in doc["relations"]:
+        keys = [k for k in ("a", "b", "c") if k in entry]
+        head = ",".join(entry[k] for k in keys)
+        body = " ".join(f"{c}={v}" for c, v in entry.items() if c not in keys)
+        print(f"{head}: {body}")
+    return 0

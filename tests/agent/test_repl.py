@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import sys
+import time
 from pathlib import Path
 
 import pexpect
@@ -85,9 +86,9 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     child.sendline("this is the red platform")  # a statement without pointing
     child.expect("sandy> ")
     child.sendline("go to the yellow platform next to the wall")
-    child.expect("done", timeout=300)
+    child.expect(r"done: Done\.", timeout=300)
     child.expect("sandy> ")
-    child.sendcontrol("d")
+    child.sendline(":quit")
     child.expect(pexpect.EOF)
     child.close()
     assert child.exitstatus == 0
@@ -98,7 +99,10 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     child.expect("sandy> ")
     child.sendline(":ask color(platform_a, C)")
     child.expect("C = yellow")
-    child.sendline(":quit")
+    child.expect("sandy> ")
+    time.sleep(1.0)  # let the prompt take the terminal (raw mode) before ^D
+    child.sendcontrol("d")  # Ctrl-D leaves (sendcontrol ignores delaybeforesend)
+    child.expect("bye")
     child.expect(pexpect.EOF)
     child.close()
     assert child.exitstatus == 0

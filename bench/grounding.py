@@ -1,0 +1,136 @@
+"""Grounding latency (thesis 6.2.1, Alg. 5) in semantic maps of 100, 1k and 10k entities.
+
+For each map size: a seeded random flat-world of platforms, boxes, tables, chairs, mugs and
+doors inside an outer wall; a few platforms are yellow, mugs stand on tables. Commands
+with spatial relations are parsed once and grounded repeatedly (``learn=False`` so the KB
+stays the same); the script prints p50/p99 of ``ground()`` per command and size, the ratio
+of the p50 to the 100-entity p50 measured in the same run, and the n log n ratio it is
+compared with. Aim: p50 <= 10 ms at 1k, <= 50 ms at 10k.
+
+Run: ``.venv/bin/python bench/grounding.py [--repeat N] [--sizes 100,1000,10000]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+# bench/qsr.py must not shadow the qsr package
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
+
+import numpy as np  # noqa: E402
+from shapely.geometry import LineString  # noqa: E402
+
+import qsr  # noqa: E402
+from kbengine.grounding import ground  # noqa: E402
+from kbengine.kb import KnowledgeBase  # noqa: E402
+from kbengine.lexicon import Lexicon  # noqa: E402
+from kbengine.parser import parse  # noqa: E402
+from kbengine.terms import Change  # noqa: E402
+
+COMMANDS = (
+    "go to the yellow platform next to the wall",
+    "take the mug on table 3",
+    "go to the chair left of table 5",
+    "bring me the box near door 1",
+)
+CLASSES = (("platform", 0.25), ("box", 0.2), ("table", 0.15), ("chair", 0.2), ("mug", 0.15),
+           ("door", 0.05))
+
+
+def build(n: int, seed: int) -> tuple[KnowledgeBase, dict[str, qsr.Region]]:
+    """A KB and geometry with about ``n`` entities."""
+    rng = np.random.default_rng(seed)
+    side = max(10.0, math.sqrt(n) * 2.0)
+    kb = KnowledgeBase()
+    changes = [Change.tell("is_a", c, p) for c, p in (
+        ("platform", "furniture"), ("table", "furniture"), ("chair", "furniture"),
+        ("furniture", "object"), ("box", "object"), ("mug", "object"))]
+    changes += [Change.tell("instance_of", "robot", "robot"),
+                Change.tell("instance_of", "dan", "person"),
+                Change.tell("instance_of", "outer_wall", "wall")]
+    geometry: dict[str, qsr.Region] = {}
+    ring = [(0, 0), (side, 0), (side, side), (0, side), (0, 0)]
+    geometry["outer_wall"] = qsr.Region("outer_wall", LineString(ring).buffer(0.05))
+    counts = {c: max(1, int(round(n * share))) for c, share in CLASSES}
+    tables: list[str] = []
+    for cls, count in counts.items():
+        for i in range(count):
+            name = f"{cls}_{i}"
+            changes.append(Change.tell("instance_of", name, cls))
+            if cls == "mug" and tables:
+                t = tables[int(rng.integers(len(tables)))]
+                changes.append(Change.tell("on", name, t))
+                c = geometry[t].geometry.centroid
+                geometry[name] = qsr.box_region(name, c.x, c.y, 0.1, 0.1)
+                continue
+            x, y = rng.uniform(0.5, side - 0.5, size=2)
+            w, d = (0.9, 0.1) if cls == "door" else (float(rng.uniform(0.4, 1.2)), 0.6)
+            geometry[name] = qsr.box_region(name, float(x), float(y), w, d,
+                                            heading=float(rng.choice([0, 90, 180, -90])))
+            if cls == "table":
+                tables.append(name)
+            if cls == "platform" and i % 10 == 0:
+                changes.append(Change.tell("color", name, "yellow"))
+    result = kb.apply(changes)
+    assert result.committed, result.violations
+    return kb, geometry
+
+
+def percentile(values: list[float], q: float) -> float:
+    """The q-th percentile (0..100) of the values."""
+    return float(np.percentile(np.array(values), q))
+
+
+def main() -> None:
+    """Print the latency table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=30)
+    ap.add_argument("--sizes", default="100,1000,10000")
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    print(f"grounding latency, seed {args.seed}, {args.repeat} runs per command")
+    print(f"{'entities':>8} {'command':<45} {'status':<10} {'p50 ms':>8} {'p99 ms':>8}")
+    base: dict[str, float] = {}
+    summary: dict[int, float] = {}
+    for n in sizes:
+        t0 = time.perf_counter()
+        kb, geometry = build(n, args.seed)
+        lex = Lexicon.from_kb(kb)
+        build_s = time.perf_counter() - t0
+        p50s = []
+        for text in COMMANDS:
+            parsed = parse(text, lex)
+            times = []
+            status = ""
+            for _ in range(args.repeat):
+                t = time.perf_counter()
+                r = ground(parsed, kb, geometry, speaker="dan", learn=False)
+                times.append((time.perf_counter() - t) * 1000)
+                status = r.status.value
+            p50, p99 = percentile(times, 50), percentile(times, 99)
+            p50s.append(p50)
+            if n == sizes[0]:
+                base[text] = p50
+            ratio = f" x{p50 / base[text]:.1f}" if text in base and n != sizes[0] else ""
+            print(f"{n:>8} {text:<45} {status:<10} {p50:8.2f} {p99:8.2f}{ratio}")
+        summary[n] = statistics.median(p50s)
+        print(f"{n:>8} (map built in {build_s:.1f} s; median p50 {summary[n]:.2f} ms)")
+    n0 = sizes[0]
+    for n in sizes[1:]:
+        nlogn = (n * math.log(n)) / (n0 * math.log(n0))
+        print(f"median p50 at {n} / at {n0}: x{summary[n] / summary[n0]:.1f} "
+              f"(n log n would be x{nlogn:.1f})")
+    t = time.perf_counter()
+    for _ in range(20):
+        parse(COMMANDS[0], Lexicon.from_lists(classes=["platform", "wall"]))
+    print(f"parse (for reference): {(time.perf_counter() - t) / 20 * 1000:.1f} ms per command")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,111 @@
+"""Benchmark: plan time against problem size for fetch-and-carry tasks (thesis 6.2.2).
+
+For n = 10 ... 200 places and as many portable objects (plus n/10 boxes and a person), the
+robot must bring one object whose place is known and one it must search for (three
+candidate places) to the person, and move a third object to another place. Each engine
+solves each size ``--repeats`` times; the script prints the median (p50) wall time of
+``planner.solve`` (PDDL writing, the planner process, plan reading, simplification and
+validation), the plan length, and each engine's p50 relative to Fast Downward's -- once on
+the problem ``solve`` plans with by default ("pruned": only the objects the goal can need)
+and, up to ``--raw-max`` places, on the whole map ("whole"), which shows the planners' own
+growth with the number of objects.
+
+    .venv/bin/python bench/planning.py                      # default sizes, ~2-3 minutes
+    .venv/bin/python bench/planning.py --sizes 10,20 --repeats 5 --engines pyperplan
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import statistics
+import sys
+import time
+
+import planner
+from planner import PlanStatus, Snapshot
+
+DEFAULT_SIZES = (10, 25, 50, 100, 200)
+DEFAULT_ENGINES = ("fast-downward", "pyperplan")
+
+
+def fetch_and_carry(size: int, seed: int) -> tuple[Snapshot, list[tuple[str, ...]]]:
+    """A fetch-and-carry task with ``size`` places and ``size`` items (seeded)."""
+    rng = random.Random(seed)
+    places = [f"platform_{i}" for i in range(size)]
+    boxes = [f"box_{i}" for i in range(max(1, size // 10))]
+    items = [f"item_{i}" for i in range(size)]
+    objects = {name: "platform" for name in places}
+    objects.update({name: "box" for name in boxes})
+    objects.update({name: "tool" for name in items})
+    objects.update(start="room", daniele="person")
+    facts: set[tuple[str, ...]] = {("robot_at", "start"), ("hand_empty",)}
+    for item in items[3:]:
+        if rng.random() < 0.1:
+            facts.add(("in", item, rng.choice(boxes)))
+        else:
+            facts.add(("on", item, rng.choice(places)))
+    facts.add(("on", items[0], rng.choice(places)))
+    for candidate in rng.sample(places, 3):
+        facts.add(("maybe_on", items[1], candidate))
+    facts.add(("on", items[2], places[0]))
+    goals = [("held_by", items[0], "daniele"), ("held_by", items[1], "daniele"),
+             ("on", items[2], places[-1])]
+    types = {"platform": "place", "room": "place", "box": "container", "tool": "item"}
+    return Snapshot(types, objects, facts), goals
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark and print one row per size and engine."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", default=",".join(map(str, DEFAULT_SIZES)),
+                        help="comma-separated numbers of places (= items)")
+    parser.add_argument("--engines", default=",".join(DEFAULT_ENGINES))
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--timeout", type=float, default=30.0, help="seconds per solve")
+    parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--raw-max", type=int, default=50,
+                        help="also time the planners on the whole, unpruned problem up to "
+                             "this many places (0: never)")
+    args = parser.parse_args(argv)
+    sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
+    engines = [e.strip() for e in args.engines.split(",") if e.strip()]
+    unknown = [e for e in engines if e not in planner.ENGINES]
+    if unknown or not sizes or args.repeats < 1:
+        print(f"bad arguments: engines must be among {', '.join(planner.ENGINES)}, "
+              "sizes and repeats positive", file=sys.stderr)
+        return 2
+    print(f"seed {args.seed}, repeats {args.repeats}, timeout {args.timeout:g} s, "
+          f"available engines: {', '.join(planner.available_engines())}")
+    warm, goals = fetch_and_carry(5, args.seed)
+    planner.solve(warm, goals, engine="pyperplan")  # load unified-planning once, untimed
+    print(f"{'places':>6} {'objects':>7} {'problem':<8} {'engine':<18} {'p50 s':>8} "
+          f"{'min s':>8} {'steps':>5} {'status':<10} {'vs FD':>7}")
+    for size in sizes:
+        snapshot, goals = fetch_and_carry(size, args.seed + size)
+        modes = [("pruned", True)] + ([("whole", False)] if size <= args.raw_max else [])
+        for mode, prune in modes:
+            baseline = None
+            for engine in engines:
+                times, lengths, statuses = [], set(), set()
+                for _ in range(args.repeats):
+                    start = time.perf_counter()
+                    result = planner.solve(snapshot, goals, engine=engine,
+                                           timeout=args.timeout, prune=prune)
+                    times.append(time.perf_counter() - start)
+                    statuses.add(result.status.value)
+                    lengths.add(len(result.actions))
+                    if result.status is PlanStatus.TIMEOUT:
+                        break
+                p50 = statistics.median(times)
+                if engine == "fast-downward":
+                    baseline = p50
+                ratio = f"{p50 / baseline:6.2f}x" if baseline else "      -"
+                print(f"{size:>6} {len(snapshot.objects):>7} {mode:<8} {result.planner:<18} "
+                      f"{p50:8.3f} {min(times):8.3f} {'/'.join(map(str, sorted(lengths))):>5} "
+                      f"{'/'.join(sorted(statuses)):<10} {ratio:>7}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

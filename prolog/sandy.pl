@@ -1,0 +1,348 @@
+/** <module> Sandy's knowledge base: loads every part and offers the API kbengine.kb calls
+
+Each knowledge base is a fresh module (kb_new/1) holding dynamic facts; the predicates of
+the parts take that module as their first argument, so several KBs live in one process
+without sharing state.  Every entry point catches exceptions and returns a result term,
+so the caller never sees a pending Prolog exception:
+
+  - kb_run(+M, +Goal, +Vars, -Result): Result = ok(ListOfVarsInstances) | error(Class, Text)
+  - kb_run_text(+M, +Text, -Result):   Result = ok(Names, Rows) | error(Class, Text)
+  - kb_apply(+M, +Changes, +Check, -Result):
+        Result = committed(Effective) | rolled_back(Violations) | error(Class, Text)
+
+Error classes: `syntax` (unreadable text), `permission` (a predicate not allowed in a
+query, a derived predicate told), `value` (instantiation, type or domain errors),
+`query` (anything else).  Violations are v(Kind, Details, Text).
+*/
+:- module(sandy,
+          [ kb_new/1,                  % -M
+            kb_drop/1,                 % +M
+            kb_run/4,                  % +M, +Goal, +Vars, -Result
+            kb_run_text/3,             % +M, +Text, -Result
+            kb_run_text/4,             % +M, +Text, +Strict, -Result
+            kb_apply/4,                % +M, +Changes, +Check, -Result
+            kb_violations/2,           % +M, -Violations
+            kb_facts/2,                % +M, -Facts
+            kb_count/3,                % +M, +Goal, -Count
+            kb_exists/3,               % +M, +Goal, -Result
+            kb_types/3,                % +M, +Entity, -Classes
+            kb_parse_fact/3,           % +M, +Text, -Result
+            kb_check_changes/3,        % +M, +Changes, -Violations
+            kb_bench/3,                % +M, +Goals, -Seconds
+            py/2                       % +In, -Out
+          ]).
+
+:- use_module(tbox).
+:- use_module(abox).
+:- use_module(relations).
+:- use_module(consistency).
+:- use_module(spatial).
+:- use_module(affordance).
+:- use_module(messages).
+:- use_module(rdf).
+:- use_module(library(error), [instantiation_error/1, must_be/2]).
+:- use_module(library(apply), [foldl/4, maplist/3]).
+:- use_module(library(lists), [append/3, member/2]).
+
+%! kb_new(-M) is det.
+%  Creates a fresh KB module with the basic concept hierarchy and the built-in relations.
+kb_new(M) :-
+    flag(sandy_kb_counter, N, N + 1),
+    format(atom(M), 'sandy_kb_~d', [N]),
+    tbox_init(M),
+    relations_init(M).
+
+%! kb_drop(+M) is det.
+%  Removes every fact of KB module M and the tables computed for it.
+kb_drop(M) :-
+    forall(kb_predicate(M, N, A),
+           ( functor(H, N, A), retractall(M:H) )),
+    abolish_all_tables.
+
+kb_predicate(_, N, A) :- stored_predicate(N, A).
+kb_predicate(M, N, 2) :-
+    current_predicate(M:N/2), \+ stored_predicate(N, 2),
+    predicate_property(M:H, dynamic), functor(H, N, 2).
+
+%! kb_run(+M, +Goal, +Vars, -Result) is det.
+%  Runs the read-only query Goal over M; Result = ok(Solutions), each solution the
+%  instance of Vars, or error(Class, Text).
+kb_run(M, Goal, Vars, Result) :-
+    catch(( query_goal(M, Goal, G),
+            findall(Vars, G, Sols),
+            R = ok(Sols) ),
+          E, error_result(E, R)),
+    Result = R.
+
+%! kb_count(+M, +Goal, -Result) is det.
+%  Result = ok(Count) (the number of solutions of Goal) or error(Class, Text).
+kb_count(M, Goal, Result) :-
+    catch(( query_goal(M, Goal, G),
+            aggregate_all(count, G, N),
+            R = ok(N) ),
+          E, error_result(E, R)),
+    Result = R.
+
+%! kb_exists(+M, +Goal, -Result) is det.
+%  Result = ok(true) when Goal has a solution (the first one ends the search), ok(false)
+%  when not, or error(Class, Text).
+kb_exists(M, Goal, Result) :-
+    catch(( query_goal(M, Goal, G),
+            ( once(G) -> R = ok(true) ; R = ok(false) ) ),
+          E, error_result(E, R)),
+    Result = R.
+
+%! kb_run_text(+M, +Text, -Result) is det.
+%  Reads a goal from the string Text (data only: no quasi quotations) and runs it like
+%  kb_run/4 binding its named variables; Result = ok(Names, Rows) or error(Class, Text).
+kb_run_text(M, Text, Result) :-
+    kb_run_text(M, Text, false, Result).
+
+%! kb_run_text(+M, +Text, +Strict, -Result) is det.
+%  As kb_run_text/3; with Strict = true an unknown property key is an error, not a failure.
+kb_run_text(M, Text, Strict, Result) :-
+    catch(setup_call_cleanup(b_setval(sandy_strict_query, Strict),
+                             run_text(M, Text, R),
+                             b_setval(sandy_strict_query, false)),
+          E, error_result(E, R)),
+    Result = R.
+
+run_text(M, Text, ok(Names, Rows)) :-
+    must_be(string, Text),
+    term_string(Goal, Text, [variable_names(Bindings), quasi_quotations(QQ)]),
+    (   QQ == [] -> true ; throw(error(permission_error(read, quasi_quotation, Text), _)) ),
+    named_variables(Bindings, Names, Vars),
+    query_goal(M, Goal, G),
+    findall(Vars, G, Rows).
+
+% The variables a user named (not those starting with an underscore).
+named_variables([], [], []).
+named_variables([Name=_|T], Names, Vars) :-
+    sub_atom(Name, 0, _, _, '_'), !,
+    named_variables(T, Names, Vars).
+named_variables([Name=V|T], [Name|Names], [V|Vars]) :-
+    named_variables(T, Names, Vars).
+
+%! kb_apply(+M, +Changes, +Check, -Result) is det.
+%  Applies Changes (a list of tell(Fact) and retract(Pattern)) in one transaction.  With
+%  Check = true the changes are checked (check_changes/3) and rolled back when they cause
+%  a violation.  Result = committed(Effective) (the ground changes that altered the KB, in
+%  order, in stored form), rolled_back(Violations) or error(Class, Text) (also rolled back).
+kb_apply(M, Changes, Check, Result) :-
+    catch(apply_checked(M, Changes, Check, R), E, error_result(E, R)),
+    (   R = committed(Ann)
+    ->  expand_effective(Ann, Changes, 0, Eff),
+        Result = committed(Eff)
+    ;   Result = R
+    ).
+
+% kb_apply/4 with the compact form of the effective changes: the index (from 0) of each
+% input change that took effect unchanged, the stored form of the others.
+kb_apply_compact(M, Changes, Check, Result) :-
+    catch(apply_checked(M, Changes, Check, R), E, error_result(E, R)),
+    Result = R.
+
+apply_checked(M, Changes, Check, Result) :-
+    must_be(list, Changes),
+    catch(transaction(( apply_changes(M, Changes, Ann),
+                        (   Check == true
+                        ->  expand_effective(Ann, Changes, 0, Eff),
+                            check_changes(M, Eff, Vs)
+                        ;   Vs = []
+                        ),
+                        (   Vs == [] -> true ; throw(sandy_rollback(Vs)) ) )),
+          sandy_rollback(Vs1), true),
+    (   var(Vs1)
+    ->  Result = committed(Ann)
+    ;   maplist(violation_result, Vs1, VRs),
+        Result = rolled_back(VRs)
+    ).
+
+% expand_effective(+Annotated, +Changes, +Index, -Effective): integers back to changes.
+expand_effective([], _, _, []).
+expand_effective([A|As], Cs, I, [E|Es]) :-
+    (   integer(A)
+    ->  Skip is A - I, length(Pre, Skip), append(Pre, [E|Cs1], Cs),
+        I1 is A + 1,
+        expand_effective(As, Cs1, I1, Es)
+    ;   E = A,
+        expand_effective(As, Cs, I, Es)
+    ).
+
+apply_changes(M, Changes, Eff) :-
+    apply_changes(Changes, M, 0, Eff).
+
+apply_changes([], _, _, []).
+apply_changes([C|Cs], M, I, Eff) :-
+    apply_change(M, C, I, Eff, Tail),
+    I1 is I + 1,
+    apply_changes(Cs, M, I1, Tail).
+
+apply_change(_, C, _, _, _) :- var(C), !, instantiation_error(C).
+apply_change(M, tell(F0), I, Eff, Tail) :- !,
+    canonical_fact(M, F0, F),
+    (   ground(F) -> true
+    ;   throw(error(instantiation_error, context(tell/1, 'a fact to tell must be ground')))
+    ),
+    (   F = relation(N, _, _) -> declare_relation_pred(M, N) ; true ),
+    (   M:F
+    ->  Eff = Tail
+    ;   assertz(M:F),
+        (   F == F0 -> Eff = [I|Tail] ; Eff = [tell(F)|Tail] )
+    ).
+apply_change(M, retract(P0), _, Eff, Tail) :- !,
+    canonical_fact(M, P0, P),
+    findall(P, M:P, Found0),
+
+    list_to_set_(Found0, Found),
+    foldl(retract_fact(M), Found, Eff, Tail).
+apply_change(_, C, _, _, _) :-
+    throw(error(domain_error(kb_change, C), _)).
+
+retract_fact(M, relation(N, D, R), Eff, Tail) :- !,
+    G =.. [N, _, _],
+    findall(G, M:G, Facts),
+    foldl(retract_fact(M), Facts, Eff, Eff1),
+    retract(M:relation(N, D, R)),
+    Eff1 = [retract(relation(N, D, R))|Tail].
+retract_fact(M, F, [retract(F)|Tail], Tail) :-
+    retract(M:F), !.
+retract_fact(_, _, Tail, Tail).
+
+list_to_set_(L, S) :- list_to_set(L, S).
+
+violation_result(violation(K, D), v(K, D, Text)) :-
+    violation_text(K, D, Text).
+
+%! kb_violations(+M, -Violations) is det.
+%  Every violation of M (the full check) as v(Kind, Details, Text).
+kb_violations(M, VRs) :-
+    violations(M, Vs),
+    maplist(violation_result, Vs, VRs).
+
+%! kb_facts(+M, -Facts) is det.
+%  Every stored fact of M, in stored form, TBox first.
+kb_facts(M, Facts) :-
+    findall(F, ( member(N/A, [is_a/2, relation/3, functional/1, disjoint/2,
+                             instance_of/2]),
+                 functor(F, N, A), M:F ), F1),
+    findall(F, ( M:relation(N, _, _), F = _, functor(F, N, 2), M:F ), F2),
+    findall(F, ( member(N/A, [prop/3, lexical_reference/2, pose/4, extent/3]),
+                 functor(F, N, A), M:F ), F3),
+    append([F1, F2, F3], Facts).
+
+error_result(E, error(Class, Text)) :-
+    error_class(E, Class),
+    error_text(E, Text).
+
+error_class(error(syntax_error(_), _), syntax) :- !.
+error_class(error(permission_error(_, _, _), _), permission) :- !.
+error_class(error(instantiation_error, _), value) :- !.
+error_class(error(type_error(_, _), _), value) :- !.
+error_class(error(domain_error(_, _), _), value) :- !.
+error_class(error(representation_error(_), _), value) :- !.
+error_class(_, query).
+
+%! kb_types(+M, +Entity, -Classes) is det.
+%  Every class of Entity, the most specific first (more ancestors first, then by name).
+kb_types(M, E, Classes) :-
+    findall(Key-C, ( type_of(M, E, C),
+                     aggregate_all(count, subclass_of(M, C, _), N),
+                     Key is -N ), Pairs),
+    keysort(Pairs, Sorted0),
+    msort(Sorted0, Sorted),
+    pairs_values_(Sorted, Classes).
+
+pairs_values_([], []).
+pairs_values_([_-V|T], [V|Vs]) :- pairs_values_(T, Vs).
+
+%! kb_parse_fact(+M, +Text, -Result) is det.
+%  Reads one ground fact from the string Text as data: Result = ok(Fact) or
+%  error(Class, Text) when Text is unreadable, a rule or directive, not ground, or not a
+%  fact M can store.
+kb_parse_fact(M, Text, Result) :-
+    catch(parse_fact(M, Text, R), E, error_result(E, R)),
+    Result = R.
+
+parse_fact(M, Text, ok(Fact)) :-
+    must_be(string, Text),
+    term_string(Fact, Text, [variable_names(Bindings), quasi_quotations(QQ)]),
+    (   QQ == [] -> true ; throw(error(permission_error(read, quasi_quotation, Text), _)) ),
+    (   rule_like(Fact)
+    ->  throw(error(domain_error(fact, Fact),
+                    context(_, 'a rule or directive is not a fact: only ground facts are allowed')))
+    ;   true
+    ),
+    (   ground(Fact) -> true
+    ;   pairs_keys_(Bindings, Names),
+        format(string(Msg), 'a fact must be ground, but it has variables ~w', [Names]),
+        throw(error(instantiation_error, context(_, Msg)))
+    ),
+    canonical_fact(M, Fact, _).
+
+rule_like((_ :- _)).
+rule_like((:- _)).
+rule_like((_ --> _)).
+rule_like((_ , _)).
+rule_like((_ ; _)).
+rule_like((?- _)).
+
+pairs_keys_([], []).
+pairs_keys_([K=_|T], [K|Ks]) :- pairs_keys_(T, Ks).
+
+%! kb_check_changes(+M, +Changes, -Violations) is det.
+%  The violations check_changes/3 finds for already applied Changes, as
+%  v(Kind, Details, Text); an error as error(Class, Text).
+kb_check_changes(M, Changes, Result) :-
+    catch(( check_changes(M, Changes, Vs),
+            maplist(violation_result, Vs, R) ),
+          E, error_result(E, R)),
+    Result = R.
+
+%! kb_bench(+M, +Goals, -Seconds) is det.
+%  Runs kb_run/4 on each goal of Goals inside Prolog and returns the CPU time per goal:
+%  the baseline that bench/kb.py compares the Python bridge against.
+kb_bench(M, Goals, Seconds) :-
+    length(Goals, N),
+    statistics(cputime, T0),
+    forall(member(G, Goals), kb_run(M, G, [], _)),
+    statistics(cputime, T1),
+    Seconds is (T1 - T0) / max(1, N).
+
+%! py(+In:string, -Out:string) is det.
+%  The one entry point of kbengine.kb.  In is a request term written by kbengine's audited
+%  quoting function (kbengine.terms.quote) and read here as data (term_string/3, no quasi
+%  quotations); Out is the reply written with write_canonical (~k), which
+%  kbengine.terms.read_canonical reads.  Requests: new, drop(M), run(M, Goal, Vars),
+%  count(M, Goal), run_text(M, Text), apply(M, Changes, Check), violations(M), facts(M),
+%  types(M, E), parse_fact(M, Text), check_changes(M, Changes),
+%  export_rdf(M, File, Format), import_rdf(M, File, Format), bench(M, Goals).
+py(In, Out) :-
+    catch(py_request(In, R0), E, error_result(E, R0)),
+    format(string(Out), "~k", [R0]).
+
+py_request(In, R) :-
+    term_string(T, In, [quasi_quotations(QQ), double_quotes(string), back_quotes(codes)]),
+    (   QQ == [] -> true
+    ;   throw(error(permission_error(read, quasi_quotation, In), _))
+    ),
+    (   py_op(T, R0) -> R = R0
+    ;   throw(error(domain_error(sandy_request, T), _))
+    ).
+
+py_op(new, M) :- kb_new(M).
+py_op(drop(M), ok) :- kb_drop(M).
+py_op(run(M, Goal, Vars), R) :- kb_run(M, Goal, Vars, R).
+py_op(count(M, Goal), R) :- kb_count(M, Goal, R).
+py_op(exists(M, Goal), R) :- kb_exists(M, Goal, R).
+py_op(run_text(M, Text), R) :- kb_run_text(M, Text, R).
+py_op(run_text(M, Text, Strict), R) :- kb_run_text(M, Text, Strict, R).
+py_op(apply(M, Changes, Check), R) :- kb_apply_compact(M, Changes, Check, R).
+py_op(violations(M), R) :- kb_violations(M, R).
+py_op(facts(M), R) :- kb_facts(M, R).
+py_op(types(M, E), R) :- kb_types(M, E, R).
+py_op(parse_fact(M, Text), R) :- kb_parse_fact(M, Text, R).
+py_op(check_changes(M, Changes), R) :- kb_check_changes(M, Changes, R).
+py_op(export_rdf(M, File, Format), R) :- kb_export_rdf(M, File, Format, R).
+py_op(import_rdf(M, File, Format), R) :- kb_import_rdf(M, File, Format, R).
+py_op(bench(M, Goals), R) :- kb_bench(M, Goals, R).

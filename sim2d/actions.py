@@ -1,0 +1,973 @@
+"""Situated actions: the plan vocabulary as behaviours in the world (thesis 1.1, 6.2.2, 6.3.2).
+
+Every action implements the action protocol of docs/contracts.md -- ``start()``,
+``step(dt) -> ActionStatus``, ``interrupt()``, ``resume()``, ``failure_reason`` -- and
+commands the robot without stepping the physics (the driver calls ``world.step(dt)``).
+Each succeeds on reachable targets and fails cleanly otherwise, with a
+:class:`FailureKind` and a sentence in ``failure_reason``.
+
+- ``goto(Place)``: A* on the occupancy grid inflated by the robot's radius, then a
+  path-following controller that keeps clear of people; the goal is the pose the
+  affordance model gives (``affordances.best_pose``) or the front of the target.
+- ``search(Object, Place)``: go to the place and look around with the camera.
+- ``pick``, ``place``, ``take_out``, ``put_in``: from where the robot is; the robot must
+  be near (``near(robot, X)``), the object where it should be, the hand full or empty.
+- ``handover``/``receive``: approach the person from the front, wait for their
+  attention, then pass the object (thesis 1.1: Sandy and Daniele).
+- ``follow(Person)``: keep the follower pose behind the person for ``duration`` seconds.
+
+>>> from sim2d.world import World
+>>> w = World.from_dict({"size": [4, 3], "robot": {"pose": [1, 1.5, 0]},
+...     "entities": [{"name": "table", "class": "table", "center": [3.3, 1.5],
+...                   "size": [1.0, 0.6], "heading": 180}]}, seed=0)
+>>> status, t = run_action(w, make_action(w, "goto", ("table",)), 30.0)
+>>> status.value, w.holds("in_front_of(robot, table)")
+('succeeded', True)
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Callable, Sequence
+from typing import Any, Protocol
+
+from shapely.geometry import Point
+
+from .bodies import Pose, wrap_degrees
+from .errors import UnknownActionError
+from .navigation import PathFollower, nearest_free, plan_path
+from .world import NEAR_DISTANCE, World
+from .worldfile import EntityKind
+
+__all__ = [
+    "ActionStatus",
+    "FailureKind",
+    "AffordanceModel",
+    "SituatedAction",
+    "Goto",
+    "Search",
+    "Pick",
+    "Place",
+    "TakeOut",
+    "PutIn",
+    "Handover",
+    "Receive",
+    "Follow",
+    "ACTIONS",
+    "make_action",
+    "run_action",
+    "MANIPULATION_TIME",
+    "TRANSFER_TIME",
+]
+
+MANIPULATION_TIME = 1.5
+"""Seconds the arm takes to pick, place, take out or put in."""
+TRANSFER_TIME = 1.0
+"""Seconds a handover or a receive takes once the person attends."""
+
+
+class ActionStatus(enum.Enum):
+    """The state of a situated action after a ``step`` (action protocol)."""
+
+    RUNNING = "running"
+    """Still working; call ``step`` again."""
+    SUCCEEDED = "succeeded"
+    """Done: the action's effect holds in the world."""
+    FAILED = "failed"
+    """Cannot be done; ``failure_reason`` and ``failure`` say why."""
+
+
+class FailureKind(enum.Enum):
+    """Why an action failed."""
+
+    UNKNOWN_TARGET = "unknown_target"
+    """An argument names nothing in the world."""
+    BAD_TARGET = "bad_target"
+    """The argument exists but is the wrong kind (e.g. placing on a person)."""
+    UNREACHABLE = "unreachable"
+    """No collision-free pose near the target, or no path to it."""
+    BLOCKED = "blocked"
+    """The robot stopped making progress on its path."""
+    NOT_NEAR = "not_near"
+    """A manipulation was asked while the robot is not near its target."""
+    OBJECT_MISSING = "object_missing"
+    """The object is not where the action needs it."""
+    HAND_FULL = "hand_full"
+    """The gripper already holds something."""
+    HAND_EMPTY = "hand_empty"
+    """The gripper does not hold the object to give or put down."""
+    NOT_A_CONTAINER = "not_a_container"
+    """take_out/put_in on something that is not a container."""
+    NOT_FOUND = "not_found"
+    """search looked around the place and did not see the object."""
+    NO_ATTENTION = "no_attention"
+    """The person never paid attention within the waiting time."""
+    PERSON_LOST = "person_lost"
+    """follow could not keep up with the person."""
+
+
+class AffordanceModel(Protocol):
+    """What ``affordances=`` must offer: the best pose (x, y, heading in degrees) for an
+    action with its arguments, or None to let the action use its geometric default."""
+
+    def best_pose(self, world: World, action_name: str,
+                  args: tuple[str, ...]) -> tuple[float, float, float] | None:
+        """The pose maximising the action's affordance (thesis 5.2 greedy policy)."""
+        ...
+
+
+class SituatedAction:
+    """Base of the situated actions: lifecycle, failure bookkeeping, interrupt/resume.
+
+    Subclasses implement ``_begin()`` (checks at the first step; may call ``_fail``) and
+    ``_tick(dt)`` returning the status.
+    """
+
+    action_name = "action"
+
+    def __init__(self, world: World, args: Sequence[str], *, affordances: Any = None,
+                 **options: Any) -> None:
+        self.world = world
+        self.args = tuple(args)
+        self.affordances = affordances
+        self.options = dict(options)
+        self.name = f"{self.action_name}({', '.join(self.args)})"
+        self.failure_reason: str | None = None
+        self.failure: FailureKind | None = None
+        self.status = ActionStatus.RUNNING
+        self.elapsed = 0.0
+        self.started = False
+        self.paused = False
+        self._begun = False
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.name} {self.status.value}>"
+
+    def start(self) -> None:
+        """Begin the action (idempotent)."""
+        self.started = True
+
+    def step(self, dt: float) -> ActionStatus:
+        """Advance the behaviour by ``dt`` simulated seconds; returns the status."""
+        if not self.started:
+            self.start()
+        if self.status is not ActionStatus.RUNNING:
+            return self.status
+        if self.paused:
+            self.world.stop_robot()
+            return ActionStatus.RUNNING
+        if not self._begun:
+            self._begun = True
+            self._begin()
+            if self.status is not ActionStatus.RUNNING:
+                self.world.stop_robot()
+                return self.status
+        self.elapsed += dt
+        status = self._tick(dt)
+        if status is not ActionStatus.RUNNING and self.status is ActionStatus.RUNNING:
+            self.status = status
+        if self.status is not ActionStatus.RUNNING:
+            self.world.stop_robot()
+        return self.status
+
+    def interrupt(self) -> None:
+        """Stop now (the robot halts); state is kept so that :meth:`resume` continues."""
+        self.paused = True
+        self.world.stop_robot()
+
+    def resume(self) -> None:
+        """Continue after :meth:`interrupt` (navigation re-plans from where the robot is)."""
+        if self.paused:
+            self.paused = False
+            self._on_resume()
+
+    def _on_resume(self) -> None:
+        pass
+
+    def _begin(self) -> None:
+        pass
+
+    def _tick(self, dt: float) -> ActionStatus:
+        raise NotImplementedError
+
+    def _fail(self, kind: FailureKind, reason: str) -> ActionStatus:
+        self.failure = kind
+        self.failure_reason = reason
+        self.status = ActionStatus.FAILED
+        return self.status
+
+    def _no(self, kind: FailureKind, reason: str) -> bool:
+        self._fail(kind, reason)
+        return False
+
+    def _succeed(self) -> ActionStatus:
+        self.status = ActionStatus.SUCCEEDED
+        return self.status
+
+    # helpers --------------------------------------------------------------
+    def _require(self, name: str) -> bool:
+        if not self.world.has(name) or name == "robot":
+            self._fail(FailureKind.UNKNOWN_TARGET, f"{name} is not in the world")
+            return False
+        return True
+
+    def _near(self, name: str) -> bool:
+        return self.world.distance_to("robot", name) <= NEAR_DISTANCE
+
+
+class _Driver:
+    """Plans with A* and follows the path; detects lack of progress and re-plans."""
+
+    def __init__(self, world: World, resolution: float = 0.05) -> None:
+        self.world = world
+        self.resolution = resolution
+        self.follower: PathFollower | None = None
+        self.goal: Pose | None = None
+        self.exclude: tuple[str, ...] = ()
+        self.best = math.inf
+        self.since_progress = 0.0
+        self.since_check = 0.0
+        self.replans = 0
+
+    def plan(self, goal: Pose, exclude: Sequence[str] = ()) -> bool:
+        self.goal = goal
+        self.exclude = tuple(exclude)
+        grid, blocked = self.world.navigation_mask(self.resolution, exclude=self.exclude)
+        x, y, _ = self.world.robot_pose()
+        path = plan_path(blocked, grid, (x, y), (goal[0], goal[1]))
+        if path is None:
+            self.follower = None
+            return False
+        self.follower = PathFollower(path, goal[2], robot_radius=self.world.robot_radius)
+        self.best = self.follower.remaining(self.world.robot_pose())
+        self.since_progress = 0.0
+        self.since_check = 0.0
+        return True
+
+    def _path_blocked(self) -> bool:
+        assert self.follower is not None
+        grid, blocked = self.world.navigation_mask(self.resolution, exclude=self.exclude,
+                                                   items=False)
+        pts = self.follower.path[self.follower.index:]
+        x, y, _ = self.world.robot_pose()
+        prev = (x, y)
+        for p in pts:
+            n = max(1, int(math.hypot(p[0] - prev[0], p[1] - prev[1]) / self.resolution))
+            for i in range(1, n + 1):
+                t = i / n
+                r, c = grid.world_to_cell(prev[0] + t * (p[0] - prev[0]),
+                                          prev[1] + t * (p[1] - prev[1]))
+                if grid.inside(r, c) and blocked[r, c]:
+                    return True
+            prev = p
+        return False
+
+    def tick(self, dt: float) -> str:
+        """'running', 'arrived' or 'stuck'."""
+        if self.follower is None or self.goal is None:
+            return "stuck"
+        pose = self.world.robot_pose()
+        people = [(p.pose[0], p.pose[1]) for n, p in self.world.people.items()
+                  if n not in self.exclude]
+        vx, vy, om, done = self.follower.command(pose, people)
+        if done:
+            self.world.stop_robot()
+            return "arrived"
+        self.world.command_robot(vx, vy, om)
+        rem = self.follower.remaining(pose)
+        hd = abs(wrap_degrees((self.goal[2]) - pose[2]))
+        progress = rem + 0.005 * hd
+        if progress < self.best - 0.02:
+            self.best = progress
+            self.since_progress = 0.0
+        else:
+            self.since_progress += dt
+        self.since_check += dt
+        if self.since_check >= 1.0 and self.world.people:
+            self.since_check = 0.0
+            if self._path_blocked() and not self.plan(self.goal, self.exclude):
+                self.replans += 1
+        if self.since_progress > 3.0:
+            self.replans += 1
+            if self.replans > 3 or not self.plan(self.goal, self.exclude):
+                return "stuck"
+        return "running"
+
+
+def _goal_pose(world: World, action: str, args: tuple[str, ...], target: str,
+               affordances: Any, resolution: float = 0.05) -> Pose | None:
+    """The affordance model's best pose (snapped to a reachable free cell) or the
+    geometric default :meth:`World.reachable_pose_near`."""
+    best = getattr(affordances, "best_pose", None) if affordances is not None else None
+    if best is not None:
+        pose = best(world, action, args)
+        if pose is not None:
+            snapped = _snap(world, pose, 0.3, resolution)
+            if snapped is not None:
+                return snapped
+    return world.reachable_pose_near(target, resolution=resolution)
+
+
+def _snap(world: World, pose: Sequence[float], radius: float,
+          resolution: float = 0.05) -> Pose | None:
+    """``pose`` itself when the robot can reach it, else the nearest reachable free cell
+    within ``radius`` metres (same heading), else None."""
+    grid, blocked = world.navigation_mask(resolution)
+    reach = world.reachable_mask(blocked, grid)
+    here = grid.world_to_cell(float(pose[0]), float(pose[1]))
+    cell = nearest_free(~reach, here, max(1, int(radius / resolution)))
+    if cell is None:
+        return None
+    x, y = (float(pose[0]), float(pose[1])) if cell == here else grid.cell_to_world(*cell)
+    return (x, y, float(pose[2]) if len(pose) > 2 else world.robot_pose()[2])
+
+
+class _Navigate(SituatedAction):
+    """Shared approach logic: go to the goal pose of ``target`` and re-plan when the
+    target (a person) moves."""
+
+    def _start_nav(self, target: str, purpose: str) -> bool:
+        self._target = target
+        self._purpose = purpose
+        self._driver = _Driver(self.world)
+        self._planned_at = self.world.position(target)
+        goal = _goal_pose(self.world, purpose, self.args, target, self.affordances)
+        if goal is None:
+            self._fail(FailureKind.UNREACHABLE,
+                       f"no free pose near {target} that the robot can reach")
+            return False
+        if not self._driver.plan(goal, exclude=()):
+            self._fail(FailureKind.UNREACHABLE, f"no path to {target}")
+            return False
+        self._since_retarget = 0.0
+        return True
+
+    def _nav_tick(self, dt: float) -> str:
+        if self.world.kind(self._target) == "person":
+            self._since_retarget += dt
+            px, py = self.world.position(self._target)
+            if (self._since_retarget >= 0.5 and math.hypot(
+                    px - self._planned_at[0], py - self._planned_at[1]) > 0.3):
+                self._since_retarget = 0.0
+                self._planned_at = (px, py)
+                goal = _goal_pose(self.world, self._purpose, self.args, self._target,
+                                  self.affordances)
+                if goal is not None:
+                    self._driver.plan(goal)
+        state = self._driver.tick(dt)
+        if state == "stuck":
+            self._fail(FailureKind.BLOCKED, f"the way to {self._target} is blocked")
+        return state
+
+    def _on_resume(self) -> None:
+        drv = getattr(self, "_driver", None)
+        if drv is not None and drv.goal is not None:
+            goal = _goal_pose(self.world, self._purpose, self.args, self._target,
+                              self.affordances) or drv.goal
+            drv.replans = 0
+            if not drv.plan(goal, drv.exclude):
+                self._fail(FailureKind.UNREACHABLE, f"no path to {self._target}")
+
+
+class Goto(_Navigate):
+    """``goto(Place)``: reach a pose near and in front of a place, entity or person."""
+
+    action_name = "goto"
+
+    def _begin(self) -> None:
+        (target,) = self.args
+        if not self._require(target):
+            return
+        if self.world.kind(target) == "robot":
+            self._fail(FailureKind.BAD_TARGET, "the robot cannot go to itself")
+            return
+        self._arrived = False
+        kind = self.world.kind(target)
+        if kind == EntityKind.ITEM and self.world.entity(target).held_by == "robot":
+            self._arrived = True  # it is in the robot's own hand
+            return
+        if kind == EntityKind.AREA and self.world.holds(f"at(robot, {target})"):
+            self._arrived = True  # already in the room
+            return
+        self._start_nav(target, "goto")
+
+    def _tick(self, dt: float) -> ActionStatus:
+        if self._arrived:
+            return self._succeed()
+        state = self._nav_tick(dt)
+        if state == "arrived":
+            return self._succeed()
+        return self.status
+
+
+class _Timed(SituatedAction):
+    """A manipulation that checks its preconditions, waits for the arm, then acts."""
+
+    duration = MANIPULATION_TIME
+
+    def _check(self) -> bool:
+        raise NotImplementedError
+
+    def _effect(self) -> None:
+        raise NotImplementedError
+
+    def _begin(self) -> None:
+        self._remaining = float(self.options.get("duration", self.duration))
+        self._check()
+
+    def _tick(self, dt: float) -> ActionStatus:
+        self._remaining -= dt
+        if self._remaining > 1e-9:
+            return ActionStatus.RUNNING
+        if not self._check():  # the world may have changed while the arm moved
+            return self.status
+        self._effect()
+        return self._succeed()
+
+    def _need_near(self, name: str) -> bool:
+        if not self._near(name):
+            d = self.world.distance_to("robot", name)
+            self._fail(FailureKind.NOT_NEAR,
+                       f"the robot is not near {name} ({d:.2f} m away, needs "
+                       f"{NEAR_DISTANCE} m)")
+            return False
+        return True
+
+    def _need_item(self, name: str) -> bool:
+        if not self.world.has(name):
+            self._fail(FailureKind.OBJECT_MISSING, f"{name} is not in the world")
+            return False
+        if self.world.kind(name) != EntityKind.ITEM:
+            self._fail(FailureKind.BAD_TARGET, f"{name} is not a portable object")
+            return False
+        return True
+
+    def _need_support(self, name: str) -> bool:
+        if name == "floor":
+            return True
+        if not self._require(name):
+            return False
+        if self.world.kind(name) not in (EntityKind.FURNITURE, EntityKind.ITEM):
+            self._fail(FailureKind.BAD_TARGET, f"{name} cannot hold objects")
+            return False
+        return True
+
+    def _need_container(self, name: str) -> bool:
+        if not self._require(name):
+            return False
+        if self.world.kind(name) in ("person", "robot") or not self.world.entity(
+                name).is_container:
+            self._fail(FailureKind.NOT_A_CONTAINER, f"{name} is not a container")
+            return False
+        return True
+
+    def _need_hand_empty(self) -> bool:
+        held = self.world.robot.holding
+        if held is not None:
+            self._fail(FailureKind.HAND_FULL, f"the robot's hand already holds {held}")
+            return False
+        return True
+
+    def _need_holding(self, name: str) -> bool:
+        held = self.world.robot.holding
+        if held != name:
+            what = f"holds {held}" if held else "is empty"
+            self._fail(FailureKind.HAND_EMPTY, f"the robot does not hold {name} (its hand "
+                       f"{what})")
+            return False
+        return True
+
+
+class Pick(_Timed):
+    """``pick(Object, Support)``: take an object lying on a support (or ``floor``)."""
+
+    action_name = "pick"
+
+    def _check(self) -> bool:
+        obj, support = self.args
+        if not (self._need_item(obj) and self._need_support(support)):
+            return False
+        e = self.world.entity(obj)
+        if support == "floor":
+            if e.on or e.in_ or e.held_by:
+                return self._no(FailureKind.OBJECT_MISSING, f"{obj} is not on the floor")
+        elif e.on != support:
+            where = _where(e)
+            return self._no(FailureKind.OBJECT_MISSING,
+                                   f"{obj} is not on {support} (it is {where})")
+        return self._need_hand_empty() and self._need_near(obj)
+
+    def _effect(self) -> None:
+        self.world.move(self.args[0], held_by="robot")
+
+
+class Place(_Timed):
+    """``place(Object, Support)``: put the held object on a support near the robot."""
+
+    action_name = "place"
+
+    def _check(self) -> bool:
+        obj, support = self.args
+        if not (self._need_holding(obj) and self._need_support(support)):
+            return False
+        if support == "floor":
+            return True
+        if support == obj:
+            return self._no(FailureKind.BAD_TARGET, "an object cannot go on itself")
+        return self._need_near(support)
+
+    def _effect(self) -> None:
+        obj, support = self.args
+        x, y, h = self.world.robot_pose()
+        if support == "floor":
+            r = math.radians(h)
+            off = self.world.robot_radius + 0.15
+            self.world.move(obj, center=(x + off * math.cos(r), y + off * math.sin(r)))
+        else:
+            self.world.move(obj, on=support, near=(x, y))
+
+
+class TakeOut(_Timed):
+    """``take_out(Object, Container)``: take an object out of a container."""
+
+    action_name = "take_out"
+
+    def _check(self) -> bool:
+        obj, cont = self.args
+        if not (self._need_item(obj) and self._need_container(cont)):
+            return False
+        e = self.world.entity(obj)
+        if e.in_ != cont:
+            return self._no(FailureKind.OBJECT_MISSING,
+                                   f"{obj} is not in {cont} (it is {_where(e)})")
+        return self._need_hand_empty() and self._need_near(cont)
+
+    def _effect(self) -> None:
+        self.world.move(self.args[0], held_by="robot")
+
+
+class PutIn(_Timed):
+    """``put_in(Object, Container)``: put the held object into a container."""
+
+    action_name = "put_in"
+
+    def _check(self) -> bool:
+        obj, cont = self.args
+        if not (self._need_holding(obj) and self._need_container(cont)):
+            return False
+        if obj == cont:
+            return self._no(FailureKind.BAD_TARGET, "an object cannot go in itself")
+        return self._need_near(cont)
+
+    def _effect(self) -> None:
+        self.world.move(self.args[0], in_=self.args[1])
+
+
+def _where(e: Any) -> str:
+    if e.on:
+        return f"on {e.on}"
+    if e.in_:
+        return f"in {e.in_}"
+    if e.held_by:
+        return f"held by {e.held_by}"
+    return "on the floor"
+
+
+class Search(_Navigate):
+    """``search(Object, Place)``: go to the place, look around with the camera, succeed
+    when an object of the object's class is seen at the place (``found`` keeps the
+    detection); fail with NOT_FOUND when it is not seen there.
+
+    A room (an area) is searched by a full turn from a free spot near its centre, then by
+    visiting the candidate spots in it -- the furniture inside, nearest first -- and
+    looking at each. Inside a container the robot looks in (the contents are seen with the
+    camera's detection rate). Option ``object_class`` names the class of an object the
+    world does not know.
+    """
+
+    action_name = "search"
+    frame_interval = 0.3
+
+    def _begin(self) -> None:
+        obj, place = self.args
+        self.found = None
+        self.visited: list[str] = []
+        self._obj, self._place = obj, place
+        if not self._require(place):
+            return
+        cls = self.options.get("object_class")
+        if cls is None and self.world.has(obj):
+            cls = self.world.entity_class(obj)
+        self._cls = cls
+        self._is_area = self.world.kind(place) in (EntityKind.AREA, EntityKind.DOOR)
+        if self._is_area:
+            room = self.world.footprint(place)
+            rx, ry, _ = self.world.robot_pose()
+            spots = [n for n, e in self.world.entities.items()
+                     if e.kind == EntityKind.FURNITURE and room.contains(Point(e.center))]
+            self._spots = [place] + _nearest_first(self.world, spots, (rx, ry))
+        else:
+            self._spots = [place]
+        self._next_spot()
+
+    def _next_spot(self) -> None:
+        """Head for the next candidate spot (skipping unreachable ones)."""
+        while self._spots:
+            spot = self._spots.pop(0)
+            self.visited.append(spot)
+            self._spot = spot
+            sweep = spot == self._place and self._is_area
+            if sweep and self.world.holds(f"at(robot, {spot})"):
+                self._phase = "look"
+                self._start_look()
+                return
+            if not sweep and self._near(spot):
+                self._phase = "look"
+                self._start_look()
+                return
+            self._target = spot
+            self._purpose = "search"
+            self._driver = _Driver(self.world)
+            self._planned_at = self.world.position(spot)
+            self._since_retarget = 0.0
+            goal = _goal_pose(self.world, "search", (self._obj, spot), spot, self.affordances)
+            if goal is not None and self._driver.plan(goal):
+                self._phase = "go"
+                return
+        self._phase = "done"
+
+    def _start_look(self) -> None:
+        x, y, h = self.world.robot_pose()
+        if self._spot == self._place and self._is_area:
+            face = h
+            offsets = [0, 45, 90, 135, 180, 225, 270, 315]
+        else:
+            px, py = self.world.position(self._spot)
+            face = math.degrees(math.atan2(py - y, px - x))
+            offsets = [0, -35, 35]
+        self._headings = [wrap_degrees(face + o) for o in offsets]
+        self._frame_clock = 0.0
+
+    def _matches(self) -> bool:
+        if self._cls is None:
+            return False
+        region = self.world.footprint(self._place)
+        if not self._is_area:
+            region = region.buffer(0.3)
+        for det in self.world.camera():
+            if det.cls == self._cls and region.covers(Point(det.center)):
+                self.found = det
+                return True
+        if (not self._is_area and self.world.kind(self._place) != "person"
+                and self._near(self._place) and self.world.entity(self._place).is_container):
+            for name in self.world.contents(self._place):
+                e = self.world.entity(name)
+                if e.in_ == self._place and e.cls == self._cls:
+                    if self.world.rng.random() < self.world.sensors.detection_rate:
+                        from .sensors import Detection
+
+                        self.found = Detection(e.cls, e.center, e.size, e.heading, name)
+                        return True
+        return False
+
+    def _not_found(self) -> ActionStatus:
+        self.world.stop_robot()
+        return self._fail(FailureKind.NOT_FOUND, f"{self._obj} was not seen at {self._place}")
+
+    def _tick(self, dt: float) -> ActionStatus:
+        if self._phase == "done":
+            if len(self.visited) == 1 and not self._is_area and not self._near(self._place):
+                return self._fail(FailureKind.UNREACHABLE,
+                                  f"no path to a pose near {self._place}")
+            return self._not_found()
+        if self._phase == "go":
+            state = self._driver.tick(dt)
+            if state == "arrived":
+                self._phase = "look"
+                self._start_look()
+            elif state == "stuck":
+                self._next_spot()
+            return ActionStatus.RUNNING
+        if not self._headings:
+            self._next_spot()
+            return ActionStatus.RUNNING
+        want = self._headings[0]
+        h = self.world.robot_pose()[2]
+        err = wrap_degrees(want - h)
+        if abs(err) > 3.0:
+            self.world.command_robot(0.0, 0.0, max(-1.5, min(1.5, math.radians(err) * 3)))
+            return ActionStatus.RUNNING
+        self.world.stop_robot()
+        self._frame_clock += dt
+        if self._frame_clock >= self.frame_interval:
+            self._frame_clock = 0.0
+            self._headings.pop(0)
+            if self._matches():
+                return self._succeed()
+        return ActionStatus.RUNNING
+
+    def _on_resume(self) -> None:
+        if self._phase == "go" and self._driver.goal is not None:
+            self._driver.replans = 0
+            self._driver.plan(self._driver.goal)
+
+
+def _nearest_first(world: World, names: list[str], start: tuple[float, float]) -> list[str]:
+    """A greedy nearest-neighbour tour of the named places from ``start``."""
+    left = sorted(names)
+    out: list[str] = []
+    here = start
+    while left:
+        nxt = min(left, key=lambda n: (math.dist(here, world.position(n)), n))
+        out.append(nxt)
+        left.remove(nxt)
+        here = world.position(nxt)
+    return out
+
+
+class _Exchange(_Navigate):
+    """Approach a person from the front, wait for their attention, pass the object."""
+
+    attention_timeout = 60.0
+
+    def _precheck(self) -> bool:
+        raise NotImplementedError
+
+    def _effect(self) -> None:
+        raise NotImplementedError
+
+    def _begin(self) -> None:
+        obj, person = self.args
+        if not self._require(person):
+            return
+        if self.world.kind(person) != "person":
+            self._fail(FailureKind.BAD_TARGET, f"{person} is not a person")
+            return
+        if not self._precheck():
+            return
+        self._phase = "approach"
+        self._waited = 0.0
+        self._transfer = TRANSFER_TIME
+        self._start_nav(person, self.action_name)
+
+    def _tick(self, dt: float) -> ActionStatus:
+        person = self.args[1]
+        if not self.world.has(person):
+            return self._fail(FailureKind.UNKNOWN_TARGET, f"{person} is gone")
+        if not self._precheck():
+            return self.status
+        if self._phase == "approach":
+            state = self._nav_tick(dt)
+            if state == "arrived":
+                self._phase = "wait"
+            return self.status
+        if not self._near(person):
+            self._phase = "approach"
+            self._start_nav(person, self.action_name)
+            return self.status
+        # Face the person while waiting and passing.
+        x, y, h = self.world.robot_pose()
+        px, py = self.world.position(person)
+        err = wrap_degrees(math.degrees(math.atan2(py - y, px - x)) - h)
+        self.world.command_robot(0.0, 0.0, max(-1.5, min(1.5, math.radians(err) * 3)))
+        if self._phase == "wait":
+            if self.world.people[person].attention:
+                self._phase = "transfer"
+            else:
+                self._waited += dt
+                limit = float(self.options.get("attention_timeout", self.attention_timeout))
+                if self._waited > limit:
+                    return self._fail(FailureKind.NO_ATTENTION,
+                                      f"{person} did not pay attention within {limit:g} s")
+            return ActionStatus.RUNNING
+        self._transfer -= dt
+        if self._transfer > 1e-9:
+            return ActionStatus.RUNNING
+        self._effect()
+        return self._succeed()
+
+
+class Handover(_Exchange):
+    """``handover(Object, Person)``: give the held object to a person (thesis 1.1)."""
+
+    action_name = "handover"
+
+    def _precheck(self) -> bool:
+        obj = self.args[0]
+        held = self.world.robot.holding
+        if held != obj:
+            what = f"holds {held}" if held else "is empty"
+            self._fail(FailureKind.HAND_EMPTY, f"the robot does not hold {obj} (its hand "
+                       f"{what})")
+            return False
+        return True
+
+    def _effect(self) -> None:
+        self.world.move(self.args[0], held_by=self.args[1])
+
+
+class Receive(_Exchange):
+    """``receive(Object, Person)``: take an object a person holds."""
+
+    action_name = "receive"
+
+    def _precheck(self) -> bool:
+        obj, person = self.args
+        if not self.world.has(obj):
+            self._fail(FailureKind.OBJECT_MISSING, f"{obj} is not in the world")
+            return False
+        e = self.world.entity(obj)
+        if e.held_by != person:
+            self._fail(FailureKind.OBJECT_MISSING, f"{person} does not hold {obj} "
+                       f"(it is {_where(e)})")
+            return False
+        held = self.world.robot.holding
+        if held is not None:
+            self._fail(FailureKind.HAND_FULL, f"the robot's hand already holds {held}")
+            return False
+        return True
+
+    def _effect(self) -> None:
+        self.world.move(self.args[0], held_by="robot")
+
+
+class Follow(SituatedAction):
+    """``follow(Person)``: keep the follower pose -- ``distance`` metres (default 1.0)
+    behind the person, facing them -- for ``duration`` seconds (default 10), then succeed.
+
+    The follower pose comes from ``affordances.best_pose(world, "follow", (person,))``
+    when given (thesis 5.3, Fig. 5.4). Fails with PERSON_LOST when no pose near the person
+    is reachable for ``lost_timeout`` seconds (default 10).
+    """
+
+    action_name = "follow"
+
+    def _begin(self) -> None:
+        (person,) = self.args
+        if not self._require(person):
+            return
+        if self.world.kind(person) != "person":
+            self._fail(FailureKind.BAD_TARGET, f"{person} is not a person")
+            return
+        self.duration = float(self.options.get("duration", 10.0))
+        self.distance = float(self.options.get("distance", 1.0))
+        self.lost_timeout = float(self.options.get("lost_timeout", 10.0))
+        self._driver = _Driver(self.world)
+        self._lost = 0.0
+        self._replan_clock = math.inf
+        self._goal: Pose | None = None
+
+    def follower_pose(self) -> Pose | None:
+        """The pose the robot should keep now (None when no reachable one)."""
+        person = self.args[0]
+        p = self.world.people[person]
+        best = getattr(self.affordances, "best_pose", None) if self.affordances else None
+        if best is not None:
+            pose = best(self.world, "follow", self.args)
+            if pose is not None:
+                snapped = _snap(self.world, pose, 0.5)
+                if snapped is not None:
+                    return snapped
+        vx, vy = p.velocity
+        if math.hypot(vx, vy) > 0.05:
+            back = math.atan2(-vy, -vx)
+        else:
+            back = math.radians(p.pose[2] + 180.0)
+        x = p.pose[0] + self.distance * math.cos(back)
+        y = p.pose[1] + self.distance * math.sin(back)
+        face = math.degrees(math.atan2(p.pose[1] - y, p.pose[0] - x))
+        return _snap(self.world, (x, y, wrap_degrees(face)), 0.5)
+
+    def _tick(self, dt: float) -> ActionStatus:
+        person = self.args[0]
+        if not self.world.has(person):
+            return self._fail(FailureKind.PERSON_LOST, f"{person} is gone")
+        if self.elapsed >= self.duration:
+            return self._succeed()
+        self._replan_clock += dt
+        if self._replan_clock >= 0.5:
+            self._replan_clock = 0.0
+            goal = self.follower_pose()
+            if goal is not None and (self._goal is None or math.hypot(
+                    goal[0] - self._goal[0], goal[1] - self._goal[1]) > 0.1
+                    or self._driver.follower is None):
+                self._goal = goal
+                if not self._driver.plan(goal):
+                    self._goal = None
+            if goal is None or self._goal is None:
+                self._lost += 0.5
+            else:
+                self._lost = 0.0
+            if self._lost >= self.lost_timeout:
+                return self._fail(FailureKind.PERSON_LOST,
+                                  f"no reachable pose behind {person} for "
+                                  f"{self.lost_timeout:g} s")
+        if self._driver.follower is not None:
+            if self._driver.tick(dt) != "running":
+                self.world.stop_robot()
+                self._driver.follower = None
+        return ActionStatus.RUNNING
+
+    def _on_resume(self) -> None:
+        self._replan_clock = math.inf
+        self._goal = None
+
+
+ACTIONS: dict[str, tuple[Callable[..., SituatedAction], int]] = {
+    "goto": (Goto, 1),
+    "search": (Search, 2),
+    "pick": (Pick, 2),
+    "place": (Place, 2),
+    "take_out": (TakeOut, 2),
+    "put_in": (PutIn, 2),
+    "handover": (Handover, 2),
+    "receive": (Receive, 2),
+    "follow": (Follow, 1),
+}
+"""The plan vocabulary: action name -> (class, number of arguments)."""
+
+
+def make_action(world: World, name: str, args: Sequence[str] = (), *, affordances: Any = None,
+                **options: Any) -> SituatedAction:
+    """The situated action for a plan step, e.g. ``make_action(w, "goto", ("platform_a",))``.
+
+    ``name`` may also be the whole call ``"goto(platform_a)"`` with no ``args``.
+    ``options`` tune an action (``duration`` of follow or of a manipulation,
+    ``attention_timeout``, ``object_class`` for search). Raises
+    :class:`~sim2d.errors.UnknownActionError` for a name outside the vocabulary or a
+    wrong number of arguments; names unknown to the world make the action fail cleanly.
+    """
+    if "(" in name and not args:
+        head, _, rest = name.partition("(")
+        name = head.strip()
+        args = tuple(a.strip() for a in rest.rstrip().rstrip(")").split(",") if a.strip())
+    entry = ACTIONS.get(name)
+    if entry is None:
+        raise UnknownActionError(f"unknown action {name!r} (expected one of "
+                                 + ", ".join(ACTIONS) + ")")
+    cls, arity = entry
+    if len(args) != arity:
+        raise UnknownActionError(f"{name} takes {arity} argument(s), got {len(args)}: "
+                                 f"{tuple(args)!r}")
+    return cls(world, tuple(str(a) for a in args), affordances=affordances, **options)
+
+
+def run_action(world: World, action: Any, max_time: float,
+               dt: float = 0.1) -> tuple[ActionStatus, float]:
+    """Run an action to its end: per tick ``action.step(dt)`` then ``world.step(dt)``.
+
+    Returns the final status and the simulated seconds it took; RUNNING when
+    ``max_time`` ran out first (the action is then interrupted).
+    """
+    action.start()
+    elapsed = 0.0
+    status = ActionStatus.RUNNING
+    while elapsed < max_time - 1e-9:
+        status = action.step(dt)
+        if getattr(status, "value", status) != "running":
+            return status, elapsed
+        world.step(dt)
+        elapsed += dt
+    action.interrupt()
+    return status, elapsed

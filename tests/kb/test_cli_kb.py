@@ -1,0 +1,68 @@
+"""``sandy kb export`` and ``sandy kb import`` (spec/cli.md)."""
+
+from __future__ import annotations
+
+import json
+
+import rdflib
+
+from kbengine.cli import main
+from kbengine.kb import KnowledgeBase
+
+SCENARIO = """
+name = "fetch"
+seed = 7
+[world]
+size = [8.0, 6.0]
+[[world.walls]]
+points = [[0, 0], [8, 0]]
+name = "outer_wall"
+[[world.entities]]
+name = "platform_a"
+class = "platform"
+center = [1.0, 5.2]
+size = [1.2, 0.6]
+color = "yellow"
+[[world.entities]]
+name = "sd1"
+class = "slotted_screwdriver"
+on = "platform_a"
+[[world.people]]
+name = "daniele"
+pose = [4.0, 1.0, 90]
+[knowledge]
+classes = [["slotted_screwdriver", "screwdriver"], ["screwdriver", "tool"],
+           ["tool", "object"], ["platform", "furniture"], ["furniture", "object"]]
+known = "all"
+facts = ["usually_stores(platform_a, slotted_screwdriver)"]
+"""
+
+
+def test_export_then_import_into_a_kb_directory(tmp_path, capsys):
+    scenario = tmp_path / "s.toml"
+    scenario.write_text(SCENARIO)
+    for fmt, name, parser in [("turtle", "k.ttl", "turtle"), ("rdfxml", "k.rdf", "xml")]:
+        out = tmp_path / name
+        assert main(["kb", "export", str(scenario), "--format", fmt, "-o", str(out),
+                     "--json"]) == 0
+        summary = json.loads(capsys.readouterr().out)
+        assert summary["instances"] == 5  # platform_a, sd1, outer_wall, daniele, robot
+        assert len(rdflib.Graph().parse(out, format=parser)) > 0
+    into = tmp_path / "kbdir"
+    assert main(["kb", "import", str(tmp_path / "k.ttl"), "--into", str(into)]) == 0
+    kb = KnowledgeBase(into)
+    assert kb.holds("on", "sd1", "platform_a")
+    assert kb.holds("color", "platform_a", "yellow")
+    assert kb.type_of("outer_wall")[0] == "wall"
+    kb.close()
+
+
+def test_bad_input_exits_2_with_one_message(tmp_path, capsys):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("x = [")
+    assert main(["kb", "export", str(bad), "-o", str(tmp_path / "o.ttl")]) == 2
+    err = capsys.readouterr().err
+    assert "not valid TOML" in err and "Traceback" not in err
+    assert main(["kb", "import", str(tmp_path / "missing.ttl"), "--into",
+                 str(tmp_path / "d")]) == 2
+    assert "no such file" in capsys.readouterr().err

@@ -1,0 +1,89 @@
+"""RDF export and import (Turtle, RDF/XML) that rdflib and Protégé read (thesis 4.1)."""
+
+from __future__ import annotations
+
+import pytest
+import rdflib
+from rdflib.namespace import OWL, RDF, RDFS
+
+from kbengine.errors import KBConsistencyError, KBInputError
+from kbengine.kb import KnowledgeBase, Text
+
+NS = rdflib.Namespace("https://sandy-robot.github.io/kb#")
+
+
+def _facts(kb):
+    return sorted(map(repr, kb.facts()))
+
+
+@pytest.mark.parametrize("fmt,suffix,parser", [("turtle", ".ttl", "turtle"),
+                                               ("rdfxml", ".rdf", "xml")])
+def test_round_trip_and_rdflib_reads_it(mall, tmp_path, fmt, suffix, parser):
+    mall.set_property("shop_1", "name", Text("Bob's shop"))
+    mall.set_property("shop_1", "floor", 2)
+    mall.set_property("shop_1", "area", 35.5)
+    mall.set_property("shop_1", "tags", ["food", 3])
+    mall.add_word("store", "shop")
+    mall.set_geometry("shop_1", 1.0, 2.0, 90.0, 4.0, 3.0)
+    mall.declare_relation("manages", "person", "shop", functional=True)
+    mall.tell("manages", "alice", "shop_1")
+    path = tmp_path / f"kb{suffix}"
+    mall.export_rdf(path, fmt)
+
+    graph = rdflib.Graph()
+    graph.parse(path, format=parser)
+    assert (NS.shop, RDFS.subClassOf, NS.location) in graph
+    assert (NS.shop_1, RDF.type, NS.shop) in graph
+    assert (NS.has_advertisement, RDF.type, OWL.ObjectProperty) in graph
+    assert (NS.has_advertisement, RDFS.domain, NS.shop) in graph
+    assert (NS.manages, RDF.type, OWL.FunctionalProperty) in graph
+    assert (NS.door_1, NS.connects, NS.corridor_1) in graph
+    assert [int(v) for v in graph.objects(NS.shop_1, NS.floor)] == [2]
+    assert [str(v) for v in graph.objects(NS.shop, RDFS.label)] == ["store"]
+
+    back = KnowledgeBase()
+    back.import_rdf(path)
+    assert _facts(back) == _facts(mall)
+    assert back.properties("shop_1")["name"] == Text("Bob's shop")
+    back.close()
+
+
+def test_import_refuses_inconsistent_rdf(tmp_path):
+    path = tmp_path / "bad.ttl"
+    path.write_text(
+        "@prefix s: <https://sandy-robot.github.io/kb#> .\n"
+        "s:x a s:room, s:person .\n"
+        "s:room s:unused s:person .\n")
+    kb = KnowledgeBase()
+    kb.declare_disjoint("location", "person")
+    with pytest.raises(KBConsistencyError, match="disjoint"):
+        kb.import_rdf(path)
+    assert kb.instances() == []
+    kb.close()
+
+
+def test_import_of_a_broken_file_is_an_input_error(tmp_path):
+    path = tmp_path / "broken.ttl"
+    path.write_text("@prefix s: <urn:x#> .\n s:a s:b ")
+    kb = KnowledgeBase()
+    with pytest.raises(KBInputError):
+        kb.import_rdf(path)
+    with pytest.raises(KBInputError, match="no such file"):
+        kb.import_rdf(tmp_path / "missing.ttl")
+    kb.close()
+
+
+def test_protege_style_ontology_classes_under_owl_thing(tmp_path):
+    path = tmp_path / "onto.ttl"
+    path.write_text(
+        "@prefix owl: <http://www.w3.org/2002/07/owl#> .\n"
+        "@prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .\n"
+        "@prefix m: <http://example.org/mall#> .\n"
+        "m:gadget a owl:Class .\n"
+        "m:widget a owl:Class ; rdfs:subClassOf m:gadget .\n"
+        "m:w1 a owl:NamedIndividual, m:widget .\n")
+    kb = KnowledgeBase()
+    kb.import_rdf(path)
+    assert kb.subclass_of("widget", "thing")
+    assert kb.type_of("w1")[:2] == ["widget", "gadget"]
+    kb.close()

@@ -1,0 +1,7 @@
+# ROS map_server map of a small apartment
+image: floor.pgm
+resolution: 0.050000
+origin: [-0.5, -0.5, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
