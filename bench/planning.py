@@ -68,12 +68,15 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time the planners on the whole, unpruned problem up to "
                              "this many places (0: never)")
     args = parser.parse_args(argv)
-    sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
+    try:
+        sizes = [int(s) for s in args.sizes.split(",") if s.strip()]
+    except ValueError:
+        sizes = []
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     unknown = [e for e in engines if e not in planner.ENGINES]
-    if unknown or not sizes or args.repeats < 1:
+    if unknown or not sizes or min(sizes) < 3 or args.repeats < 1:
         print(f"bad arguments: engines must be among {', '.join(planner.ENGINES)}, "
-              "sizes and repeats positive", file=sys.stderr)
+              "sizes integers >= 3, repeats positive", file=sys.stderr)
         return 2
     print(f"seed {args.seed}, repeats {args.repeats}, timeout {args.timeout:g} s, "
           f"available engines: {', '.join(planner.available_engines())}")
@@ -101,6 +104,8 @@ def main(argv: list[str] | None = None) -> int:
                 if engine == "fast-downward":
                     baseline = p50
                 ratio = f"{p50 / baseline:6.2f}x" if baseline else "      -"
+                if baseline and PlanStatus.TIMEOUT.value in statuses:
+                    ratio = ">" + ratio.strip()  # the time limit is only a lower bound
                 print(f"{size:>6} {len(snapshot.objects):>7} {mode:<8} {result.planner:<18} "
                       f"{p50:8.3f} {min(times):8.3f} {'/'.join(map(str, sorted(lengths))):>5} "
                       f"{'/'.join(sorted(statuses)):<10} {ratio:>7}", flush=True)

@@ -117,7 +117,10 @@ class Console_:
             self.kb_dir.mkdir(parents=True, exist_ok=True)
             kb = KnowledgeBase(journal_dir=self.kb_dir)
             resumed = bool(kb.instances())
+        old = self.robot
         self.robot = Robot(scenario, kb=kb, narrate=self._narrate, skip_knowledge=resumed)
+        if old is not None and old.kb is not self.robot.kb:
+            old.kb.close()
         self.out.print(f"[bold]{scenario.name}[/bold] -- {len(self.robot.kb.instances())} known things"
                        + (" (knowledge resumed from the journal)" if resumed else ""))
 

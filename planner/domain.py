@@ -202,12 +202,15 @@ class PlanningTask:
         """The goal facts the domain can express (all of them when nothing is unsupported)."""
         return tuple(g for g in self.goals if g not in self.unsupported_goals)
 
+    def __post_init__(self) -> None:
+        self._by_pddl_name = {written: name for name, written in self.pddl_objects.items()}
+
     def object_named(self, pddl_name: str) -> str:
-        """The snapshot name of the object written as ``pddl_name`` in the PDDL files."""
-        for name, written in self.pddl_objects.items():
-            if written == pddl_name:
-                return name
-        raise KeyError(pddl_name)
+        """The snapshot name of the object written as ``pddl_name`` in the PDDL files.
+
+        Raises ``KeyError`` for a name that is not an object of the problem.
+        """
+        return self._by_pddl_name[pddl_name]
 
     def action_instance(self, action: str, args: Sequence[str]) -> Any:
         """A UP ``ActionInstance`` of PDDL operator ``action`` on snapshot objects ``args``."""
@@ -269,13 +272,14 @@ PDDL_KEYWORDS = frozenset(
 """Words a type or object must not be called in PDDL; such names get a suffix there."""
 
 
-def _pddl_names(names: Sequence[str]) -> dict[str, str]:
-    """Names as written in PDDL: unchanged, except PDDL keywords, which get ``_N`` appended
-    (unique among ``names``). Types and objects are separate PDDL namespaces."""
+def _pddl_names(names: Sequence[str], reserved: frozenset[str] = PDDL_KEYWORDS) -> dict[str, str]:
+    """Names as written in PDDL: unchanged, except ``reserved`` words, which get ``_N``
+    appended (unique among ``names``). Types and objects are separate PDDL namespaces;
+    objects also avoid predicate names, which UP's PDDL reader would take for the predicate."""
     taken = set(names)
     written = {}
     for name in names:
-        if name in PDDL_KEYWORDS and name not in (THING, *PLANNER_ROOTS):
+        if name in reserved and name not in (THING, *PLANNER_ROOTS):
             index = 1
             while f"{name}_{index}" in taken:
                 index += 1
@@ -297,7 +301,9 @@ def names_may_repeat(environment: Any) -> Iterator[None]:
     environment.error_used_name = False
     try:
         with warnings.catch_warnings():
-            warnings.filterwarnings("ignore", message=".*already (defined|used)", category=UserWarning)
+            warnings.filterwarnings(
+                "ignore", message=".*already (defined|used)", category=UserWarning
+            )
             yield
     finally:
         environment.error_used_name = previous
@@ -486,7 +492,7 @@ def build_task(
     return PlanningTask(
         initial_facts=tuple(facts),
         pddl_types=_pddl_names([THING, *PLANNER_ROOTS, *sorted(snapshot.types)]),
-        pddl_objects=_pddl_names(sorted(in_problem)),
+        pddl_objects=_pddl_names(sorted(in_problem), PDDL_KEYWORDS | set(PREDICATES)),
         objects=in_problem,
         left_out=left_out,
         snapshot=snapshot,

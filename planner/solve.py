@@ -12,8 +12,7 @@ translator and search -- is terminated and reaped: no planner outlives :func:`so
 plan is checked with unified-planning's sequential plan validator before it is returned.
 Outcomes are values (:class:`PlanStatus`); only bad input raises.
 
->>> from planner.simplify import eliminate_redundant_steps
-from planner.snapshot import Snapshot
+>>> from planner.snapshot import Snapshot
 >>> snap = Snapshot({"platform": "place"}, {"start": "place", "platform_a": "platform"},
 ...                 {("robot_at", "start")})
 >>> result = solve(snap, [("robot_at", "platform_a")], engine="pyperplan")
@@ -266,7 +265,9 @@ def _kill_group(process: subprocess.Popen[bytes]) -> None:
             continue
 
 
-def run_process(command: Sequence[str], timeout: float, *, cwd: Path | None = None) -> ProcessOutcome:
+def run_process(
+    command: Sequence[str], timeout: float, *, cwd: Path | None = None
+) -> ProcessOutcome:
     """Run a planner command in its own session under a wall-clock ``timeout``.
 
     On timeout, on an exception (Ctrl-C included) and after a normal exit, the process group
@@ -367,8 +368,8 @@ def solve(
     ``simplify`` drops steps the goal does not need (:mod:`planner.simplify`; the shorter
     plan is validated too). ``prune`` leaves out the objects the goal cannot need
     (:func:`planner.domain.relevant_objects`; sound for this domain), which keeps plan time
-    independent of the size of the map. ``workdir`` keeps the PDDL files and the planner's plan there
-    instead of in a temporary folder.
+    nearly independent of the size of the map. ``workdir`` keeps the PDDL files (of the
+    problem the planner solved) and its plan there instead of in a temporary folder.
 
     Raises :class:`planner.PlanningValueError` (a :class:`ValueError`) for bad input: an
     unknown engine, a bad timeout, a malformed snapshot, a goal naming an unknown object.
@@ -414,8 +415,11 @@ def solve(
         if remaining <= 0:
             return result(PlanStatus.TIMEOUT,
                           f"the time limit of {timeout:g} s passed before the planner started")
-        outcome = run_process(spec.command(domain_path, problem_path, plan_path), remaining,
-                              cwd=folder)
+        try:
+            outcome = run_process(spec.command(domain_path, problem_path, plan_path), remaining,
+                                  cwd=folder)
+        except OSError as error:
+            return result(PlanStatus.ERROR, f"cannot start {spec.name}: {error}")
         if outcome.timed_out:
             return result(PlanStatus.TIMEOUT,
                           f"{spec.name} found no plan within the time limit of {timeout:g} s")
@@ -458,7 +462,9 @@ def _without_redundant_steps(task: PlanningTask, plan: Any) -> Any | None:
                           task.problem.environment)
 
 
-def plan_from_actions(task: PlanningTask, actions: Sequence[tuple[str, Sequence[str]] | str]) -> Any:
+def plan_from_actions(
+    task: PlanningTask, actions: Sequence[tuple[str, Sequence[str]] | str]
+) -> Any:
     """A UP ``SequentialPlan`` for plan steps in the contract form (``("goto", ("a",))`` or
     ``"goto(a)"``): ``goto`` leaves from where the robot is at that point, ``search`` on a
     container with a ``maybe_in`` candidate is the containment search.

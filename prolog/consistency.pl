@@ -14,6 +14,7 @@ there is none.  Kinds and their Details lists:
 | functional           | [Relation, Subject, Values]          |
 | multiple_supports    | [Object, Facts]                      |
 | contradiction        | [Negative, Object, Support]          |
+| support_cycle        | [Objects]                            |
 
 check_changes/3 evaluates only the violations the given changes can cause: a change of an
 instance or a relation fact looks at that entity's facts only; a TBox change looks at the
@@ -75,6 +76,35 @@ violation(M, contradiction, [Neg, X, S]) :-
     negative_relation(Neg, Pos),
     G =.. [Neg, X, S], M:G,
     P =.. [Pos, X, S], M:P.
+
+violation(M, support_cycle, [Cycle]) :-
+    setof(Cy, X^support_cycle_of(M, X, Cy), Cycles),
+    member(Cycle, Cycles).
+
+%  support_cycle_of(+M, ?Object, -Cycle): following on/in/held_by from Object leads back to
+%  it (the box on the hammer on the box); Cycle is the sorted list of everything on a support
+%  cycle through Object (its strongly connected component), so every member reports the same.
+support_cycle_of(M, X, Cycle) :-
+    distinct(X, supported_by(M, X, _)),
+    support_reach(M, X, Reach),
+    memberchk(X, Reach),
+    findall(Y, ( member(Y, Reach), support_reach(M, Y, R), memberchk(X, R) ), Ys),
+    sort([X|Ys], Cycle).
+
+%  support_reach(+M, +X, -Reach): everything X stands on, directly or through others.
+support_reach(M, X, Reach) :-
+    findall(S, supported_by(M, X, S), Front),
+    support_closure(M, Front, [], Reach0),
+    sort(Reach0, Reach).
+
+support_closure(_, [], Seen, Seen).
+support_closure(M, [S|Rest], Seen, Reach) :-
+    (   memberchk(S, Seen)
+    ->  support_closure(M, Rest, Seen, Reach)
+    ;   findall(T, supported_by(M, S, T), Next),
+        append(Rest, Next, Queue),
+        support_closure(M, Queue, [S|Seen], Reach)
+    ).
 
 cycle_of(M, C, Cycle) :-
     class_in_cycle(M, C),
@@ -169,6 +199,8 @@ change_violation(M, tell(F), K, D) :-
         K = functional, D = [N, S, Vs]
     ;   support_relation(N), multiple_supports(M, S, Facts),
         K = multiple_supports, D = [S, Facts]
+    ;   support_relation(N), support_cycle_of(M, S, Cycle),
+        K = support_cycle, D = [Cycle]
     ;   negative_relation(N, Pos), P =.. [Pos, S, O], M:P,
         K = contradiction, D = [N, S, O]
     ;   negative_relation(Neg, N), Q =.. [Neg, S, O], M:Q,

@@ -44,6 +44,9 @@ violation_words(functional, [N, S, Vs]) -->
 violation_words(multiple_supports, [X, Facts]) -->
     { maplist(term_words, Facts, Ws), atomic_list_concat(Ws, ' and ', L) },
     fmt("~w cannot be at two places at once: ~w", [X, L]).
+violation_words(support_cycle, [Xs]) -->
+    { atomic_list_concat(Xs, ', ', L) },
+    fmt("~w would support one another in a circle: nothing can stand on what stands on it", [L]).
 violation_words(contradiction, [Neg, X, S]) -->
     { negative_relation_word(Neg, Pos) },
     fmt("~w is said to be ~w ~w, but it was looked for there and not found", [X, Pos, S]).

@@ -47,6 +47,22 @@ test(multiple_supports) :-
     kinds(M, [tell(on(a, b)), tell(in(a, c))], [multiple_supports]),
     kb_drop(M).
 
+test(support_cycle) :-
+    kb_new(M),
+    kb_apply(M, [tell(instance_of(a, object)), tell(instance_of(b, object)),
+                 tell(instance_of(c, object)), tell(on(a, b)), tell(in(b, c))], true,
+             committed(_)),
+    kinds(M, [tell(on(c, a))], [support_cycle]),
+    violations(M, []),
+    kb_drop(M).
+
+test(support_cycle_in_full_check, [Cycle == [a, b]]) :-
+    kb_new(M),
+    kb_apply(M, [tell(instance_of(a, object)), tell(instance_of(b, object)),
+                 tell(on(a, b)), tell(on(b, a))], false, committed(_)),
+    violation(M, support_cycle, [Cycle]),
+    kb_drop(M).
+
 test(contradiction) :-
     kb_new(M),
     kb_apply(M, [tell(instance_of(a, object)), tell(instance_of(b, object)),

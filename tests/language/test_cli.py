@@ -64,4 +64,4 @@ def test_bad_input_exits_2_with_one_message(capsys, tmp_path):
     assert "bad.toml" in err and "Traceback" not in err
     assert main(["ground", str(tmp_path / "missing.toml"), "follow me"]) == 2
     assert main(["ground", SANDY, "follow me", "--by", "nobody"]) == 2
-    assert main(["plan", SANDY, "follow me"]) == 2
+    assert main(["plan", str(tmp_path / "missing.toml"), "follow me"]) == 2

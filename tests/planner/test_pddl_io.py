@@ -84,7 +84,8 @@ def test_the_natural_plan_validates_on_the_reparsed_problem() -> None:
 def test_every_example_round_trips_through_pddl(example: object, tmp_path: Path) -> None:
     snapshot, goals = example.snapshot, list(example.goals)  # type: ignore[attr-defined]
     problem = _reread(snapshot, goals, tmp_path)
-    assert {o.name: o.type.name for o in problem.all_objects} == snapshot.objects  # type: ignore[attr-defined]
+    objects = {o.name: o.type.name for o in problem.all_objects}  # type: ignore[attr-defined]
+    assert objects == snapshot.objects
     task = planner.build_task(snapshot, goals)
     assert _true_facts(problem) == set(task.initial_facts)
     assert _goal_facts(problem) == set(goals)
@@ -102,8 +103,10 @@ def test_names_with_digits_underscores_and_shared_with_types_round_trip(tmp_path
     snapshot = Snapshot(types, objects, facts)
     problem = _reread(snapshot, goals, tmp_path)
     objects_read = {o.name: o.type.name for o in problem.all_objects}  # type: ignore[attr-defined]
+    objects_read["on"] = objects_read.pop("on_1")
     assert objects_read == {**objects, "goto": "object_1", "on": "object_1"}
-    assert "object_1 is object" in (tmp_path / "problem.pddl").read_text()
+    text = (tmp_path / "problem.pddl").read_text()
+    assert "object_1 is object" in text and "on_1 is on" in text
     for engine in planner.available_engines():
         result = solve(snapshot, goals, engine=engine)
         assert result.status is PlanStatus.SOLVED, (engine, result.reason)

@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import planner
 from planner import PlanStatus, Snapshot, check_actions, parse_action, solve
@@ -280,3 +282,60 @@ def test_an_interrupt_while_planning_still_cleans_up(monkeypatch: pytest.MonkeyP
         solve_module.run_process(["sleep", "30"], 60, cwd=tmp_path)
     assert _processes_in(tmp_path) == []
     assert _children_of_this_process() == []
+
+
+@st.composite
+def random_tasks(draw: st.DrawFn) -> tuple[Snapshot, list[tuple[str, ...]]]:
+    """Small random offices: items on, in or maybe on places; one or two goals."""
+    places = [f"platform_{i}" for i in range(draw(st.integers(2, 4)))]
+    items = [f"item_{i}" for i in range(draw(st.integers(1, 3)))]
+    objects = {p: "platform" for p in places} | {i: "tool" for i in items}
+    objects |= {"box_1": "box", "daniele": "researcher", "start": "room"}
+    holders = [*places, "box_1"]
+    facts: set[tuple[str, ...]] = {("robot_at", draw(st.sampled_from(["start", *places])))}
+    for item in items:
+        kind = draw(st.sampled_from(["on", "in", "maybe_on", "maybe_in", "held_by", "none"]))
+        if kind in ("on", "maybe_on"):
+            facts.add((kind, item, draw(st.sampled_from(places))))
+        elif kind in ("in", "maybe_in"):
+            facts.add((kind, item, "box_1"))
+        elif kind == "held_by":
+            facts.add(("held_by", item, "daniele"))
+    goal_facts = st.one_of(
+        st.tuples(st.just("held_by"), st.sampled_from(items), st.just("daniele")),
+        st.tuples(st.just("on"), st.sampled_from(items), st.sampled_from(places)),
+        st.tuples(st.just("in"), st.sampled_from(items), st.just("box_1")),
+        st.tuples(st.just("robot_at"), st.sampled_from(holders)),
+    )
+    goals = draw(st.lists(goal_facts, min_size=1, max_size=2, unique=True))
+    types = {"platform": "place", "room": "place", "tool": "item", "box": "container",
+             "researcher": "person"}
+    return Snapshot(types, objects, facts), goals
+
+
+@FAST_DOWNWARD
+@settings(max_examples=6, derandomize=True, deadline=None)
+@given(random_tasks())
+def test_engines_agree_on_random_tasks_and_their_plans_validate(
+    task: tuple[Snapshot, list[tuple[str, ...]]],
+) -> None:
+    snapshot, goals = task
+    results = {engine: solve(snapshot, goals, engine=engine, timeout=30)
+               for engine in ("fast-downward", "fast-downward-opt", "pyperplan")}
+    statuses = {result.status for result in results.values()}
+    assert len(statuses) == 1 and statuses <= {PlanStatus.SOLVED, PlanStatus.UNSOLVABLE}
+    for result in results.values():
+        if result.solved:
+            assert check_actions(snapshot, goals, result.actions) is None
+            assert len(result.actions) >= len(results["fast-downward-opt"].actions)
+
+
+def test_an_engine_that_cannot_start_is_an_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    spec = planner.ENGINES["pyperplan"]
+    broken = planner.EngineSpec("pyperplan", spec.description, False,
+                                lambda d, p, plan: ["/nonexistent/planner"], spec.plan_file,
+                                lambda: None, spec.no_plan)
+    monkeypatch.setattr(solve_module, "ENGINES", dict(planner.ENGINES, pyperplan=broken))
+    result = solve(office(), [("robot_at", "platform_a")], engine="pyperplan")
+    assert result.status is PlanStatus.ERROR
+    assert "cannot start pyperplan" in (result.reason or "")
