@@ -30,14 +30,14 @@ demo: deps
 	$(VENV)/bin/sandy demo --out $(DEMO_OUT)
 
 plunit: deps
-	swipl -q -g "consult('prolog/tests/tests.pl'), run_tests" -t halt
+	swipl -g "consult('prolog/tests/tests.pl'), run_tests" -t halt
 
 pytest: deps
 	$(PY) -m pytest
 
 test: deps
 	@rc=0; \
-	swipl -q -g "consult('prolog/tests/tests.pl'), run_tests" -t halt || rc=1; \
+	swipl -g "consult('prolog/tests/tests.pl'), run_tests" -t halt || rc=1; \
 	$(PY) -m pytest || rc=1; \
 	exit $$rc
 

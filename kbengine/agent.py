@@ -690,16 +690,23 @@ class Robot:
         self._failure: str | None = None
         self._speaker = speaker
         executor = pnp.Executor(net, self._make_action, self._condition)
-        while True:
-            status = executor.tick(TICK)
-            name = status.name.lower() if hasattr(status, "name") else str(status)
-            if name in ("goal", "fail", "stuck", "timeout", "interrupted"):
-                self.trace.write("net", self.world.time, status=name)
-                return name, self._failure
-            self.world.step(TICK)
-            if self.world.time >= deadline:
-                executor.interrupt()
-                return "timeout", "the command took too long"
+        try:
+            while True:
+                status = executor.tick(TICK)
+                name = status.name.lower() if hasattr(status, "name") else str(status)
+                if name in ("goal", "fail", "stuck", "timeout", "interrupted"):
+                    self.trace.write("net", self.world.time, status=name)
+                    return name, self._failure
+                self.world.step(TICK)
+                if self.world.time >= deadline:
+                    executor.interrupt()
+                    return "timeout", "the command took too long"
+        except KeyboardInterrupt:  # Ctrl-C in the console: stop the plan, keep the beliefs
+            executor.interrupt()
+            self.world.stop_robot()
+            self.trace.write("net", self.world.time, status="interrupted")
+            self.narrate("Sandy stops: the plan was interrupted")
+            raise
 
     def _condition(self, atom: str) -> bool:
         try:

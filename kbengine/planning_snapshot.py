@@ -3,9 +3,9 @@
 The planner never queries Prolog: this module exports typed objects and ground facts
 from the KB (and the robot's proprioception: where it stands, what it holds) into a
 :class:`planner.Snapshot`. Objects of a known class that the robot has not seen yet
-(placeholders) get ``maybe_on``/``maybe_in`` facts for their candidate places, ranked by
-typicality and subsumption (``usually_stores``), minus the places where the robot already
-looked (``not_on``/``not_in``).
+(placeholders) get a ``maybe_on``/``maybe_in`` fact for their best candidate place, ranked
+by typicality and subsumption (``usually_stores``), skipping the places where the robot
+already looked (``not_on``/``not_in``).
 """
 
 from __future__ import annotations
@@ -86,11 +86,15 @@ def build(robot: Robot) -> planner.Snapshot:
         row = kb.ask_one("instance_of", name, Var("C"))
         if not row:
             continue
+        # only the most typical place not yet searched: the planner has no preference among
+        # maybe_ facts, so the ranking (usually_stores, subsumption) is applied here and a
+        # failed search moves the robot to the next candidate on replanning (thesis 1.1)
         for place in candidate_places(kb, str(row["C"])):
             if place not in objects or kb.holds("not_on", name, place) or kb.holds("not_in", name, place):
                 continue
             pred = "maybe_in" if robot._is_container(place) else "maybe_on"
             facts.add((pred, name, place))
+            break
     for person in [n for n, c in objects.items() if c == "person" or types.get(c) == "person"]:
         facts.add(("person_at", person, person))
     return planner.Snapshot(types=types, objects=objects, facts=facts)

@@ -292,10 +292,9 @@ def _pddl_names(names: Sequence[str], reserved: frozenset[str] = PDDL_KEYWORDS) 
 
 @contextmanager
 def names_may_repeat(environment: Any) -> Iterator[None]:
-    """Let an object share its name with a class or action while the problem is built.
-
-    UP refuses that by default; its PDDL writer then gives the PDDL copies distinct names
-    and maps them back, so a KB instance ``kitchen`` of class ``kitchen`` still plans.
+    """Let an object share its name with a class or action while a UP problem is built or
+    read (UP refuses that by default). PDDL keeps types, actions and objects in separate
+    namespaces, so a KB instance ``kitchen`` of class ``kitchen`` still plans.
     """
     previous = environment.error_used_name
     environment.error_used_name = False

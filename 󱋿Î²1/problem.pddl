@@ -8,7 +8,7 @@
     platform_a platform_b platform_c - platform
   )
   (:init
-    (robot_at platform_a)
+    (robot_at platform_c)
     (hand_empty)
     (person_at daniele daniele)
   )

@@ -4,6 +4,7 @@ persists the KB, and works through a real pseudo-terminal."""
 from __future__ import annotations
 
 import io
+import random
 import sys
 import time
 from pathlib import Path
@@ -52,6 +53,31 @@ def test_a_clarification_question_is_answered_on_the_next_line(console: Console_
     assert console.robot.world.holds("near(robot, platform_a)")
 
 
+def test_ctrl_c_interrupts_a_running_plan_and_the_console_goes_on(console: Console_,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    world = console.robot.world
+    real_step = world.step
+    calls = {"n": 0}
+
+    def step(dt: float) -> int:
+        calls["n"] += 1
+        if calls["n"] == 20:  # Ctrl-C arrives while the robot is on its way
+            raise KeyboardInterrupt
+        return real_step(dt)
+
+    monkeypatch.setattr(world, "step", step)
+    start = world.robot.pose
+    assert console.handle("go to platform c") is True
+    text = output_of(console)
+    assert "interrupted" in text
+    assert not world.holds("near(robot, platform_c)")
+    assert world.robot.pose != start  # it had started moving
+    assert console.robot.kb.is_consistent()
+    monkeypatch.setattr(world, "step", real_step)
+    console.handle("go to platform c")  # and the next command runs normally
+    assert world.holds("near(robot, platform_c)")
+
+
 def test_quit_ends_the_loop(console: Console_) -> None:
     assert console.handle(":quit") is False
 
@@ -80,9 +106,17 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
                           cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
     child.expect("sandy> ")
-    for line in ["", "))) halt.", ":ask halt", ":kb", "flurbish the zork", ":world", "\x1b[A"]:
+    rng = random.Random(7)  # fuzz through the terminal: random lines of words and symbols
+    pieces = ["go", "to", "the", "platform", "a", "bring", "me", ":kb", ":ask", "halt.", ")))", "'",
+              '"', "\\", ":point", "x,y", ":wait", "-1", "this", "is", "ünïcödé", "%", "\t", ":pnp"]
+    lines = ["", "))) halt.", ":ask halt", ":kb", "flurbish the zork", ":world", "\x1b[A"]
+    lines += [" ".join(rng.choice(pieces) for _ in range(rng.randint(1, 6))) for _ in range(25)]
+    for line in lines:
+        if line.startswith(("go", "bring")):
+            continue  # commands that run plans are tested below
         child.sendline(line)
-        child.expect("sandy> ")
+        child.expect(["sandy> ", "answer> "])
+    assert child.isalive()
     child.sendline("this is the red platform")  # a statement without pointing
     child.expect("sandy> ")
     child.sendline("go to the yellow platform next to the wall")

@@ -339,3 +339,11 @@ def test_an_engine_that_cannot_start_is_an_error(monkeypatch: pytest.MonkeyPatch
     result = solve(office(), [("robot_at", "platform_a")], engine="pyperplan")
     assert result.status is PlanStatus.ERROR
     assert "cannot start pyperplan" in (result.reason or "")
+
+
+def test_an_old_plan_is_invalid_once_the_kb_drops_the_searched_candidate() -> None:
+    before = next(e for e in SOLVABLE if e.name == "fetch_unseen_screwdriver")
+    after = next(e for e in SOLVABLE if e.name == "fetch_after_failed_search")
+    reason = check_actions(after.snapshot, after.goals, before.valid_plan)
+    assert reason is not None and "search(sd1, platform_a)" in reason
+    assert check_actions(after.snapshot, after.goals, after.valid_plan) is None

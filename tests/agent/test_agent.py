@@ -1,0 +1,110 @@
+"""The agent loop (thesis Alg. 1) on the bundled worlds: beliefs, revision, planning snapshot,
+plan-only, affordances in the KB, keyword spotting under speech noise."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from kbengine.agent import Robot
+from kbengine.kb import Var
+from kbengine.planning_snapshot import build
+from kbengine.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def robot(name: str, **kw) -> Robot:
+    return Robot(load_scenario(ROOT / "scenarios" / f"{name}.toml"), **kw)
+
+
+def test_beliefs_and_truth_differ_at_the_start_of_the_sandy_scenario() -> None:
+    sandy = robot("sandy", affordances=False)
+    assert sandy.world.holds("on(sd1, platform_b)")
+    assert not sandy.kb.holds("instance_of", "sd1", Var("C"))  # never seen yet
+    assert sandy.kb.holds("usually_stores", "platform_a", "slotted_screwdriver")
+
+
+def test_the_snapshot_offers_only_the_most_typical_unsearched_place() -> None:
+    sandy = robot("sandy", affordances=False)
+    sandy.kb.tell("instance_of", "slotted_screwdriver_1", "slotted_screwdriver")
+    facts = build(sandy).facts
+    assert ("maybe_on", "slotted_screwdriver_1", "platform_a") in facts
+    assert not any(f[0] == "maybe_on" and f[2] != "platform_a" for f in facts)
+    sandy.kb.tell("not_on", "slotted_screwdriver_1", "platform_a")
+    facts = build(sandy).facts
+    # subsumption: platform B stores screwdrivers, a slotted one is a screwdriver
+    assert ("maybe_on", "slotted_screwdriver_1", "platform_b") in facts
+    assert ("hand_empty",) in facts and ("robot_at", "robot_start") in facts
+
+
+def test_revision_after_the_sandy_command() -> None:
+    trace = io.StringIO()
+    sandy = robot("sandy", trace=trace)
+    for step in load_scenario(ROOT / "scenarios" / "sandy.toml").steps:
+        outcome = sandy.do_step(step)
+    assert outcome.status == "done"
+    assert [p[0] for p in sandy.plans] == ["goto(platform_a)", "goto(platform_b)"]
+    assert sandy.kb.holds("not_on", "sd1", "platform_a")
+    assert sandy.kb.holds("misplaces", "daniele", "slotted_screwdriver")
+    assert sandy.kb.holds("sometimes_stores", "platform_b", "slotted_screwdriver")
+    assert not sandy.kb.holds("instance_of", "slotted_screwdriver_1", Var("C"))  # bound to sd1
+    assert sandy.kb.is_consistent()
+    records = [json.loads(line) for line in trace.getvalue().splitlines()]
+    assert {r["kind"] for r in records} >= {"step", "plan", "action", "outcome"}
+    waits = [r for r in records if r["kind"] == "action" and r["action"] == "handover"]
+    # the handover waited for Daniele's attention (75 s after the command)
+    assert waits[-1]["t"] >= 75.0
+
+
+def test_plan_only_executes_nothing() -> None:
+    sandy = robot("spatial", affordances=False)
+    pose = sandy.world.robot.pose
+    out = sandy.plan_only("go to the yellow platform next to the wall", speaker="daniele")
+    assert [a for a in out["plan"].actions] == [("goto", ("platform_a",))]
+    assert out["net"] is not None
+    assert sandy.world.robot.pose == pose and sandy.world.time == 0.0
+
+
+def test_sandy_plan_cli_json(tmp_path: Path) -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "kbengine", "plan", "scenarios/sandy_return.toml",
+         "bring the slotted screwdriver on the platform", "--json", "--pddl", str(tmp_path),
+         "--pnml", str(tmp_path / "plan.pnml"), "--dot", str(tmp_path / "plan.dot")],
+        capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert result.returncode == 0, result.stderr
+    doc = json.loads(result.stdout)
+    assert doc["plan"] == ["goto(daniele)", "receive(sd1, daniele)", "goto(platform_a)", "place(sd1, platform_a)"]
+    assert doc["planner"] and doc["plan_time_s"] > 0
+    assert doc["pnp"]["places"] > 0 and doc["pnp"]["transitions"] > 0
+    for name in ("domain.pddl", "problem.pddl", "plan.pnml", "plan.dot"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_learned_affordances_are_affordance_instances_of_the_kb() -> None:
+    sandy = robot("spatial")
+    names = {row["A"] for row in sandy.kb.ask("has_affordance", "robot", Var("A"))}
+    assert names == {"approach_affordance", "pick_affordance", "handover_affordance", "follow_affordance"}
+    assert sandy.kb.ask_text("priors(follow_affordance, P)")[0]["P"]  # the GMM's parameters
+
+
+@pytest.mark.parametrize("heard, target", [
+    ("go front of table", "table"),
+    ("put in front and the sofa", "sofa"),
+    ("go this shelf of the there", "shelf"),
+])
+def test_keyword_spotting_catches_a_garbled_motion_command(heard: str, target: str) -> None:
+    noisy = robot("noisy", affordances=False)
+    parsed = noisy._spot_motion(heard)
+    assert parsed is not None and parsed.frames[0].elements["Goal"].name == target
+
+
+@pytest.mark.parametrize("heard", ["the in front of the me", "go shelf in front of the sofa", "bring table"])
+def test_keyword_spotting_refuses_what_it_is_not_sure_of(heard: str) -> None:
+    noisy = robot("noisy", affordances=False)
+    assert noisy._spot_motion(heard) is None
