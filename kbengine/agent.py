@@ -14,7 +14,6 @@ elsewhere the robot records that its owner misplaces such things.
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,6 +42,16 @@ MAX_PLANS = 8
 COMMAND_TIME_LIMIT = 600.0
 #: Classes whose instances the planner treats as containers (things hold objects in them).
 CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "bag", "case", "cup", "mug")
+#: Where an action leaves its object: (relation, holder); holder None = the action's second
+#: argument (the support, container or person), "robot" = in the robot's gripper.
+ACTION_EFFECTS: dict[str, tuple[str, str | None]] = {
+    "pick": ("held_by", "robot"),
+    "take_out": ("held_by", "robot"),
+    "receive": ("held_by", "robot"),
+    "place": ("on", None),
+    "put_in": ("in", None),
+    "handover": ("held_by", None),
+}
 #: An object whose largest extent is below this many metres is portable (a planner item).
 PORTABLE_SIZE = 0.5
 
@@ -749,31 +758,15 @@ class Robot:
             found = getattr(action, "found", None) or obj
             self._identify(obj, found, place)
             return
-        with kb.transaction() as tx:
-            if name == "pick":
-                obj, support = args
-                _retract_location(kb, tx, obj)
-                tx.tell("held_by", obj, "robot")
-            elif name == "take_out":
-                obj, container = args
-                _retract_location(kb, tx, obj)
-                tx.tell("held_by", obj, "robot")
-            elif name == "receive":
-                obj, person = args
-                _retract_location(kb, tx, obj)
-                tx.tell("held_by", obj, "robot")
-            elif name == "place":
-                obj, support = args
-                _retract_location(kb, tx, obj)
-                tx.tell("on", obj, support)
-            elif name == "put_in":
-                obj, container = args
-                _retract_location(kb, tx, obj)
-                tx.tell("in", obj, container)
-            elif name == "handover":
-                obj, person = args
-                _retract_location(kb, tx, obj)
-                tx.tell("held_by", obj, person)
+        effect = ACTION_EFFECTS.get(name)
+        if effect is not None:
+            obj, other = args
+            relation, holder = effect
+            changes = [("retract", pred, (obj, row["S"]))
+                       for pred in ("on", "in", "held_by", "maybe_on", "maybe_in")
+                       for row in kb.ask(pred, obj, _var("S"))]
+            changes.append(("tell", relation, (obj, other if holder is None else holder)))
+            self._commit(changes, f"record the effect of {name}({', '.join(args)})")
         self.narrate(f"Sandy finished {name}({', '.join(args)})")
 
     def on_action_failure(self, name: str, args: tuple[str, ...], reason: str) -> None:
@@ -885,13 +878,10 @@ class Robot:
 
     # ------------------------------------------------------------------ planning snapshot
     def _is_container(self, name: str) -> bool:
-        classes = set(self.kb.type_of(name)) if name in self._instances() else set()
+        classes = set(self.kb.type_of(name))
         if name in self.world.entities:
             classes.add(self.world.entities[name].cls)
         return any(c in CONTAINER_CLASSES for c in classes)
-
-    def _instances(self) -> set[str]:
-        return set(self.kb.instances())
 
     def _is_person(self, name: str) -> bool:
         return "person" in self.kb.type_of(name)
@@ -1095,12 +1085,6 @@ class _SearchAction:
         self.interrupted = False
 
 
-def _retract_location(kb: KnowledgeBase, tx: Any, obj: str) -> None:
-    for pred in ("on", "in", "held_by", "maybe_on", "maybe_in"):
-        for row in kb.ask(pred, obj, _var("S")):
-            tx.retract(pred, obj, row["S"])
-
-
 def _var(name: str) -> Any:
     from kbengine.kb import Var
 
@@ -1120,11 +1104,3 @@ def _explanation_lines(result: Any) -> list[str]:
     return lines
 
 
-def angle_diff(a: float, b: float) -> float:
-    """Smallest signed difference of two angles in degrees."""
-    return (a - b + 180.0) % 360.0 - 180.0
-
-
-def heading_to(src: Sequence[float], dst: Sequence[float]) -> float:
-    """Heading in degrees from ``src`` to ``dst``."""
-    return math.degrees(math.atan2(dst[1] - src[1], dst[0] - src[0]))

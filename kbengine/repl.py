@@ -41,53 +41,6 @@ COMMANDS = {
     ":quit": "leave (Ctrl-D too)",
 }
 
-DEFAULT_WORLD = """\
-name = "Sandy's workshop"
-seed = 7
-
-[world]
-size = [8.0, 6.0]
-
-[[world.walls]]
-points = [[0, 0], [8, 0], [8, 6], [0, 6], [0, 0]]
-name = "outer_wall"
-
-[[world.entities]]
-name = "platform_a"
-class = "platform"
-center = [1.2, 5.3]
-size = [1.2, 0.6]
-heading = -90
-color = "yellow"
-
-[[world.entities]]
-name = "platform_b"
-class = "platform"
-center = [5.0, 3.6]
-size = [1.2, 0.6]
-heading = -90
-
-[[world.entities]]
-name = "sd1"
-class = "slotted_screwdriver"
-on = "platform_b"
-
-[[world.people]]
-name = "daniele"
-pose = [6.8, 1.2, 135]
-attention = true
-
-[world.robot]
-pose = [4.0, 1.0, 90]
-
-[knowledge]
-classes = [["slotted_screwdriver", "screwdriver"], ["screwdriver", "tool"], ["tool", "object"],
-           ["platform", "furniture"], ["furniture", "object"]]
-known = ["platform_a", "platform_b", "daniele"]
-facts = ["usually_stores(platform_a, slotted_screwdriver)", "usually_stores(platform_b, screwdriver)"]
-"""
-
-
 class Console_:
     """The console's state: one robot, its last results, and how to print them.
 
@@ -105,12 +58,14 @@ class Console_:
 
     # -- loading ---------------------------------------------------------------------
     def load(self, target: str | None) -> None:
-        """Start from a scenario or world file (or the built-in workshop)."""
+        """Start from a scenario or world file (or the Sandy scenario's world)."""
         from kbengine.agent import Robot
+        from kbengine.commands.robot import bundled_scenario
         from kbengine.kb import KnowledgeBase
-        from kbengine.scenario import load_scenario, loads_scenario
+        from kbengine.scenario import load_scenario
 
-        scenario = load_scenario(target) if target else loads_scenario(DEFAULT_WORLD, "<workshop>")
+        # without a file: the world of the Sandy scenario (its steps are not played)
+        scenario = load_scenario(target or bundled_scenario("sandy.toml"))
         kb = None
         resumed = False
         if self.kb_dir is not None:
