@@ -12,12 +12,16 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import time
 from pathlib import Path
 
-from kbengine.agent import Robot
-from kbengine.runner import run_scenario
-from kbengine.scenario import load_scenario
+# bench/qsr.py would shadow the qsr package: drop this folder from the import path
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
+
+from kbengine.agent import Robot  # noqa: E402
+from kbengine.runner import run_scenario  # noqa: E402
+from kbengine.scenario import load_scenario  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

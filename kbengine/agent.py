@@ -698,7 +698,8 @@ class Robot:
     def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
         self._speaker = speaker
-        executor = pnp.Executor(net, self._make_action, self._condition)
+        executor = pnp.Executor(net, self._make_action, self._condition,
+                                precondition=self._precondition, effect=self._effect)
         try:
             while True:
                 status = executor.tick(TICK)
@@ -716,6 +717,50 @@ class Robot:
             self.trace.write("net", self.world.time, status="interrupted")
             self.narrate("Sandy stops: the plan was interrupted")
             raise
+
+    def _call(self, call: str) -> tuple[str, tuple[str, ...]]:
+        name, args = planner.parse_action(call)
+        return name, tuple(self.alias.get(a, a) for a in args)
+
+    def _precondition(self, call: str) -> bool:
+        """Monitoring (thesis 2.3, Alg. 1): does the KB still support starting ``call``?
+
+        A belief the plan relied on that no longer holds (the object is no longer believed
+        on its support, the hand is not holding what is to be placed) stops the net with a
+        precondition failure, and the robot replans from what it believes now.
+        """
+        name, args = self._call(call)
+        kb = self.kb
+        ok = True
+        if name == "pick":
+            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or not self.world.has(args[0])
+        elif name == "take_out":
+            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or not self.world.has(args[0])
+        elif name in ("place", "put_in", "handover"):
+            ok = kb.holds("held_by", args[0], "robot")
+        elif name == "receive":
+            ok = kb.holds("held_by", *args)
+        if not ok:
+            self._failure = f"{call}: the KB no longer supports it"
+            self.narrate(f"Sandy notices that {call} is no longer supported by what it believes")
+        return ok
+
+    def _effect(self, call: str) -> bool:
+        """Monitoring: after ``call`` ended, do its effects show (gripper, position)?"""
+        name, args = self._call(call)
+        world = self.world
+        if name == "goto":
+            ok = world.holds(f"near(robot, {args[0]})") if world.has(args[0]) else True
+        elif name in ("pick", "take_out", "receive"):
+            ok = world.holds(f"holding(robot, {args[0]})")
+        elif name in ("place", "put_in", "handover"):
+            ok = not world.holds(f"holding(robot, {args[0]})")
+        else:
+            ok = True
+        if not ok:
+            self._failure = f"{call}: its effects do not show"
+            self.narrate(f"Sandy notices that {call} did not have its effect")
+        return ok
 
     def _condition(self, atom: str) -> bool:
         try:

@@ -197,6 +197,61 @@ def format_fact(fact: Sequence[Any]) -> str:
     return f"{pred}({', '.join(str(a) for a in args)})"
 
 
+# =========================================================================== map index
+@dataclass
+class _MapTree:
+    """An STRtree over every region of one geometry mapping M_s, in the mapping's order."""
+
+    geometry: Mapping[str, Any]
+    names: list[str]
+    regions: list[Any]
+    geoms: Any  # numpy array of shapely geometries, aligned with ``names``
+    tree: Any  # shapely.STRtree
+
+    def valid_for(self, geometry: Mapping[str, Any]) -> bool:
+        """True while ``geometry`` holds exactly the indexed regions (same names, same
+        region objects -- regions are frozen, so a changed region is a new object)."""
+        import operator
+
+        return geometry is self.geometry and len(geometry) == len(self.names) and \
+            all(map(operator.is_, map(geometry.get, self.names), self.regions))
+
+
+class _MapTreeCache:
+    """The STRtrees of the last few geometry mappings grounded against (thesis 6.2.1: M_s
+    changes far less often than commands arrive). An entry is keyed on the mapping's
+    identity, keeps the mapping alive (so the key cannot be reused) and is rebuilt when
+    the mapping's content changed (:meth:`_MapTree.valid_for`, O(n) identity checks --
+    much cheaper than building the tree)."""
+
+    SIZE = 4
+
+    def __init__(self) -> None:
+        self._entries: dict[int, _MapTree] = {}
+
+    def get(self, geometry: Mapping[str, Any]) -> _MapTree:
+        """The tree over ``geometry``, built at most once while it does not change."""
+        entry = self._entries.get(id(geometry))
+        if entry is not None and entry.valid_for(geometry):
+            return entry
+        import numpy as np
+        import shapely
+
+        names = list(geometry)
+        regions = [geometry[n] for n in names]
+        geoms = np.array([r.geometry for r in regions], dtype=object)
+        entry = _MapTree(geometry, names, regions, geoms, shapely.STRtree(geoms))
+        self._entries.pop(id(geometry), None)
+        while len(self._entries) >= self.SIZE:
+            self._entries.pop(next(iter(self._entries)))
+        self._entries[id(geometry)] = entry
+        return entry
+
+
+#: The one cache of map trees (a cache only: an answer never depends on it).
+_MAP_TREES = _MapTreeCache()
+
+
 # =========================================================================== KB view
 class _View:
     """Cached read access to the KB for one grounding (few round trips, no per-candidate
@@ -263,6 +318,30 @@ class _View:
         if self._all is not None:
             return name in self._all
         return bool(self.types(name))
+
+    def first_not_existing(self, names: Sequence[str]) -> str | None:
+        """The first of ``names`` that is no entity of the KB, or None (one query for all;
+        the same answer as :meth:`exists` name by name)."""
+        from kbengine.terms import quote
+
+        if self._all is not None:
+            return next((n for n in names if n not in self._all), None)
+        todo = [n for n in names if n not in self._types]
+        found: str | None = None
+        if todo:
+            goal = (f"once((member(E, [{', '.join(quote(n) for n in todo)}]), "
+                    f"\\+ type_of(E, _)))")
+            try:
+                rows = self.kb.ask_text(goal)
+                found = str(rows[0]["E"]) if rows else None
+            except Exception:  # noqa: BLE001 - fall back to one query per name
+                found = next((n for n in todo if not self.types(n)), None)
+            if found is not None:
+                self._types[found] = []
+        for n in names:
+            if n == found or (n in self._types and not self._types[n]):
+                return n
+        return None
 
     def types(self, entity: str) -> list[str]:
         if entity not in self._types:
@@ -432,14 +511,22 @@ class _Grounder:
 
     # -------------------------------------------------------------- names
     def new_name(self, cls: str) -> str:
-        n = 1
+        """The first ``cls_<n>`` (n = 1, 2, ...) that no entity, region or earlier new name
+        has; the KB is asked about a growing batch of names at a time (a few queries even
+        when ``cls_1`` ... ``cls_1500`` exist)."""
+        n, size = 1, 8
         while True:
-            name = f"{cls}_{n}"
-            if name not in self.new_names and not self.view.exists(name) \
-                    and name not in self.geometry:
-                self.new_names.add(name)
-                return name
-            n += 1
+            batch: list[str] = []
+            while len(batch) < size:
+                name = f"{cls}_{n}"
+                n += 1
+                if name not in self.new_names and name not in self.geometry:
+                    batch.append(name)
+            free = self.view.first_not_existing(batch)
+            if free is not None:
+                self.new_names.add(free)
+                return free
+            size = min(size * 4, 1024)
 
     # -------------------------------------------------------------- candidates
     def candidates(self, expr: RefExpr, *, pool: Sequence[str] | None = None,
@@ -534,14 +621,8 @@ class _Grounder:
         return None
 
     def _global_tree(self) -> tuple[list[str], Any]:
-        import shapely
-
-        key = ("*",)
-        if key not in self._index_cache:
-            names = list(self.geometry)
-            self._index_cache[key] = (names, shapely.STRtree(
-                [self.geometry[n].geometry for n in names]))
-        return self._index_cache[key]
+        t = _MAP_TREES.get(self.geometry)
+        return t.names, t.tree
 
     def _pronoun(self, expr: RefExpr) -> _Cands:
         word = expr.pronoun or ""
@@ -1404,14 +1485,12 @@ def _landmarks(view: _View, geometry: Mapping[str, Any], candidates: Sequence[st
     near: dict[str, str] = {}
     located = [c for c in candidates if c in geometry]
     if located:
-        import numpy as np
         import shapely
 
         classes = {view.class_of(c) for c in candidates} - {None}
         people = set(view.instances("person"))
-        names = list(geometry)
-        geoms = np.array([geometry[n].geometry for n in names], dtype=object)
-        tree = shapely.STRtree(geoms)
+        mt = _MAP_TREES.get(geometry)
+        names, geoms, tree = mt.names, mt.geoms, mt.tree
         chosen: dict[str, str] = {}
         hits_of = {c: [int(i) for i in tree.query(geometry[c].geometry, predicate="dwithin",
                                                   distance=1.0)] for c in located}

@@ -108,3 +108,27 @@ def test_keyword_spotting_catches_a_garbled_motion_command(heard: str, target: s
 def test_keyword_spotting_refuses_what_it_is_not_sure_of(heard: str) -> None:
     noisy = robot("noisy", affordances=False)
     assert noisy._spot_motion(heard) is None
+
+
+def test_monitoring_checks_beliefs_before_and_effects_after_an_action() -> None:
+    home = robot("sandy_return", affordances=False)  # sd1 is held by daniele, and known
+    assert home._precondition("receive(sd1,daniele)")
+    assert not home._precondition("pick(sd1,platform_a)")  # not believed on platform A
+    assert not home._precondition("place(sd1,platform_a)")  # the robot does not hold it
+    assert not home._effect("goto(platform_a)")  # the robot is not there
+    assert not home._effect("receive(sd1,daniele)")  # its gripper is empty
+
+
+def test_a_wrong_belief_makes_the_pick_fail_and_the_robot_replans() -> None:
+    sandy = robot("sandy", affordances=False)
+    # the robot wrongly believes the screwdriver lies on platform A (it is on B)
+    assert sandy.kb.apply([sandy.kb.parse_fact("instance_of(sd1, slotted_screwdriver)"),
+                           sandy.kb.parse_fact("on(sd1, platform_a)")]).committed
+    sandy.world.set_attention("daniele", True)
+    out = sandy.hear("give me the slotted screwdriver", speaker="daniele")
+    assert out.status == "done", out.failures
+    assert sandy.plans[0][:2] == ["goto(platform_a)", "pick(sd1, platform_a)"]
+    assert any("pick(sd1, platform_a) failed" in f for f in out.failures)
+    assert sandy.kb.holds("not_on", "sd1", "platform_a")
+    assert sandy.plans[1][0] == "goto(platform_b)"  # the next typical place, by subsumption
+    assert sandy.world.holds("held_by(sd1, daniele)")
