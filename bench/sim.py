@@ -84,3 +84,9 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+    # the affordance half of the bench/sim.py (fit and evaluation time over a
+    # 100x100 grid, error of the learned approach behaviour) lives in bench/affordance.py
+    import runpy
+
+    print("\n== affordances (bench/affordance.py)")
+    runpy.run_path(str(Path(__file__).with_name("affordance.py")), run_name="__main__")

@@ -232,7 +232,10 @@ class Robot:
             if name in self.geometry:
                 self.geometry[name] = self._true_region(name)  # type: ignore[assignment]
         for name, region in list(self.geometry.items()):
-            if name in self.world.entities and self._believed_support(name):
+            # a thing believed carried moves with its carrier; everything else keeps the
+            # geometry it was last perceived with (beliefs, not the world's truth)
+            holder = self.kb.ask_one("held_by", name, _var("S")) if name in self.world.entities else None
+            if holder and (holder["S"] == "robot" or holder["S"] in self.world.people):
                 self.geometry[name] = self._true_region(name) or region
 
     def _believed_support(self, name: str) -> str | None:
@@ -279,11 +282,13 @@ class Robot:
     def change(self, change: Mapping[str, Any]) -> CommandOutcome:
         """A change of the world the robot does not see (spec ``change``)."""
         if "move" in change:
-            relation = change.get("relation", "on")
             target = change["to"]
-            kwargs = {"in_": target} if relation == "in" else {relation: target}
-            self.world.move(change["move"], **kwargs)
-            text = f"(unseen) {change['move']} is now {relation.replace('_', ' ')} {target}"
+            if "relation" in change:
+                relation = change["relation"]
+                self.world.move(change["move"], **({"in_": target} if relation == "in" else {relation: target}))
+            else:  # on a support, in a container, held by a person or on the floor at [x, y]
+                self.world.move_to(change["move"], target if isinstance(target, str) else tuple(target))
+            text = f"(unseen) {change['move']} is moved to {target}"
         elif "remove" in change:
             self.world.remove(change["remove"])
             text = f"(unseen) {change['remove']} is gone"

@@ -533,6 +533,7 @@ class _Grounder:
                    frame_index: int = 0) -> _Cands:
         """Every entity ``expr`` may refer to, ranked, with notes."""
         view = self.view
+        relations = expr.relations
         if expr.unknown:
             return _Cands([], fail=f"I don't know what '{expr.unknown}' means", status="unknown")
         if expr.pronoun or expr.implicit == "speaker":
@@ -550,19 +551,33 @@ class _Grounder:
                               status="inconsistent")
         elif expr.head:
             seeded = None
-            if pool is None and (expr.relations or expr.properties) and \
-                    view.count_instances(expr.head) > LARGE_CLASS:
+            large = pool is None and bool(expr.relations or expr.properties) and \
+                view.count_instances(expr.head) > LARGE_CLASS
+            if large:
                 seeded = self._seed(expr, frame_index)
+            none_known = None
             if seeded is not None:
                 names = [n for n in view.members(seeded, expr.head) if n != self.robot]
+            elif large and (none_known := self._none_known(expr, frame_index)) is not None:
+                # a large class none of which is known to stand in the relation: the
+                # class is counted, not listed (what _filter_symbolic would conclude)
+                count = view.count_instances(expr.head) - (1 if view.is_a(self.robot, expr.head) else 0)
+                names = []
             else:
                 names = [n for n in view.instances(expr.head) if n not in (self.robot,)]
             if pool is not None:
                 allowed = set(pool)
                 names = [n for n in names if n in allowed]
-            notes = [f"considered {len(names)} "
-                     f"{_words(expr.head, plural=len(names) != 1)}"
-                     + (f": {', '.join(names)}" if 0 < len(names) <= 12 else "")]
+            if none_known is None:
+                count = len(names)
+            notes = [f"considered {count} "
+                     f"{_words(expr.head, plural=count != 1)}"
+                     + (f": {', '.join(names)}" if 0 < count <= 12 else "")]
+            if none_known is not None:
+                rel0 = expr.relations[0]
+                notes.append(f"none of the {count} is known to be {rel0.relation} "
+                             f"{none_known}")
+                relations = expr.relations[1:]
         elif pool is not None:
             names = list(pool)
             notes = [f"considered {', '.join(names)}"]
@@ -574,7 +589,7 @@ class _Grounder:
             self._filter_property(cands, key, value)
         if expr.owner is not None:
             self._filter_owner(cands, expr.owner)
-        for rel in expr.relations:
+        for rel in relations:
             self._filter_relation(cands, rel, frame_index)
             if cands.fail:
                 return cands
@@ -619,6 +634,24 @@ class _Grounder:
                     out |= {names[int(i)] for i in hits}
             return out
         return None
+
+    def _none_known(self, expr: RefExpr, frame_index: int) -> str | None:
+        """For a large class whose seeding found nothing: when the expression's first
+        constraint is an ``on``/``in`` relation to a few grounds with nothing known to be
+        in that relation to them (and no property or owner comes first), the grounds'
+        text of the note -- :meth:`_filter_symbolic` then keeps no candidate of a large
+        class -- else None."""
+        if expr.properties or expr.owner is not None or not expr.relations:
+            return None
+        rel = expr.relations[0]
+        if rel.relation not in SYMBOLIC_RELATIONS or len(rel.grounds) != 1:
+            return None
+        g = self.candidates(rel.ground, frame_index=frame_index)
+        if g.fail or not g.names or len(g.names) > 64:
+            return None
+        if any(self.view.related_to(rel.relation, name) for name in g.names):
+            return None
+        return ", ".join(g.names[:6]) + ("..." if len(g.names) > 6 else "")
 
     def _global_tree(self) -> tuple[list[str], Any]:
         t = _MAP_TREES.get(self.geometry)

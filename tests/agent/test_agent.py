@@ -132,3 +132,19 @@ def test_a_wrong_belief_makes_the_pick_fail_and_the_robot_replans() -> None:
     assert sandy.kb.holds("not_on", "sd1", "platform_a")
     assert sandy.plans[1][0] == "goto(platform_b)"  # the next typical place, by subsumption
     assert sandy.world.holds("held_by(sd1, daniele)")
+
+
+def test_unseen_changes_and_waiting_alter_the_world_not_the_beliefs() -> None:
+    from kbengine.scenario import Step
+
+    sandy = robot("sandy", affordances=False)
+    sandy.do_step(Step(0, "change", {"move": "sd1", "to": "platform_c"}))
+    assert sandy.world.holds("on(sd1, platform_c)")
+    sandy.do_step(Step(1, "change", {"person": "daniele", "attention": True, "after": 2.0}))
+    assert not sandy.world.holds("attention(daniele)")
+    out = sandy.do_step(Step(2, "wait", 3.0))
+    assert out.status == "done" and out.time == pytest.approx(3.0)
+    assert sandy.world.holds("attention(daniele)")
+    sandy.do_step(Step(3, "change", {"remove": "hammer1"}))
+    assert not sandy.world.has("hammer1")
+    assert not sandy.kb.holds("on", "sd1", "platform_c")  # the robot did not see any of it

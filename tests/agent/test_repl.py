@@ -140,3 +140,9 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     child.expect(pexpect.EOF)
     child.close()
     assert child.exitstatus == 0
+
+
+def test_tab_completion_knows_names_classes_and_commands(console: Console_) -> None:
+    words = console.vocabulary()
+    for word in ("platform_a", "outer_wall", "platform", ":help", ":point", "go to"):
+        assert word in words
