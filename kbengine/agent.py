@@ -157,6 +157,7 @@ class Robot:
         self.last_grounding: Any = None
         self._speaker: str | None = None
         self._failure: str | None = None
+        self._regions: dict[str, str] = {}
         self._load_knowledge(skip_knowledge)
         if self.affordances is not None and not skip_knowledge:
             self._store_affordances()
@@ -550,6 +551,8 @@ class Robot:
         roles = dict(result.roles)
         hypothetical = dict(getattr(result, "hypothetical", {}) or {})
         self._introduce_hypotheticals(hypothetical)
+        # "move to the left of the table": the goal is a region around a ground entity
+        self._regions = {ground: relation for relation, ground in (getattr(result, "regions", {}) or {}).values()}
         goals_by_frame = self._goals_of_result(result, frames, speaker)
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
@@ -962,6 +965,10 @@ class Robot:
         if pred == "holding":
             return self.kb.holds("held_by", args[0], "robot")
         if pred == "robot_at":
+            if args[0] in self._regions:
+                ground = self._true_region(args[0])
+                return ground is not None and qsr.evaluate(
+                    self._regions[args[0]], self._robot_region(), [ground]).holds
             return self.world.holds(f"near(robot, {args[0]})")
         if pred == "followed":
             return False
@@ -1045,8 +1052,11 @@ class _KBAction:
         if self.action_name == "search":
             self.inner = _SearchAction(self.robot, *args)
         else:
+            affordances = self.robot.affordances
+            if self.action_name == "goto" and args[0] in self.robot._regions:
+                affordances = _RegionPose(self.robot._regions[args[0]], affordances)
             self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
-                                           affordances=self.robot.affordances)
+                                           affordances=affordances)
         self.inner.start()
         self.started = True
         return sim2d.ActionStatus.RUNNING
@@ -1090,6 +1100,38 @@ class _KBAction:
     def resume(self) -> None:
         if self.inner is not None:
             self.inner.resume()
+
+
+class _RegionPose:
+    """Goal poses for "go to the left of the table": a pose in the region the relation names.
+
+    Directions are intrinsic (thesis Fig. 6.4): against the ground's front normal, left
+    being the ground's own left. The pose stands clear of the footprint and faces the
+    ground; other actions keep the learned affordances (``fallback``).
+    """
+
+    OFFSETS = {"left_of": 90.0, "right_of": -90.0, "behind": 180.0, "in_front_of": 0.0}
+    CLEARANCE = 0.55
+
+    def __init__(self, relation: str, fallback: Any) -> None:
+        self.relation = relation
+        self.fallback = fallback
+
+    def best_pose(self, world: Any, action: str, args: tuple[str, ...]) -> tuple[float, float, float] | None:
+        import math
+
+        if action != "goto" or self.relation not in self.OFFSETS or not world.has(args[0]):
+            return self.fallback.best_pose(world, action, args) if self.fallback else None
+        footprint = world.footprint(args[0])
+        heading = world.front_heading(args[0]) or 0.0
+        bearing = math.radians(heading + self.OFFSETS[self.relation])
+        cx, cy = footprint.centroid.x, footprint.centroid.y
+        ux, uy = math.cos(bearing), math.sin(bearing)
+        # the footprint's half extent along the bearing, then the clearance
+        half = max((px - cx) * ux + (py - cy) * uy for px, py in footprint.exterior.coords)
+        x, y = cx + (half + self.CLEARANCE) * ux, cy + (half + self.CLEARANCE) * uy
+        facing = math.degrees(math.atan2(cy - y, cx - x))
+        return (x, y, facing)
 
 
 class _SearchAction:

@@ -197,6 +197,23 @@ def format_fact(fact: Sequence[Any]) -> str:
     return f"{pred}({', '.join(str(a) for a in args)})"
 
 
+#: Prolog's operator atoms of the plain-name form: written quoted in a goal text.
+_OPERATOR_ATOMS = frozenset({
+    "as", "discontiguous", "div", "dynamic", "initialization", "is", "meta_predicate", "mod",
+    "module_transparent", "multifile", "public", "rdiv", "rem", "table",
+    "thread_initialization", "thread_local", "volatile", "xor",
+})  # fmt: skip
+
+
+def _atom(name: str) -> str:
+    """``name`` as a Prolog atom in a goal text: bare when it is a plain name (a goal text
+    without quotes is sent to the KB without escaping it character by character), quoted
+    otherwise (:func:`kbengine.terms.quote`)."""
+    from kbengine.terms import is_name, quote
+
+    return name if is_name(name) and name not in _OPERATOR_ATOMS else quote(name)
+
+
 # =========================================================================== map index
 @dataclass
 class _MapTree:
@@ -270,6 +287,7 @@ class _View:
         self._prop_all: dict[str, dict[str, str]] = {}
         self._ancestors: dict[str, list[str]] = {}
         self._all: set[str] | None = None
+        self._count: dict[str, int] = {}
 
     def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
         try:
@@ -277,23 +295,40 @@ class _View:
         except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
             return []
 
+    def collect(self, template: str, goal: str) -> list[Any]:
+        """Every binding of ``template`` in the solutions of the Prolog ``goal``, as one
+        list (``findall/3``: one reply term, much cheaper to read than one row per
+        solution); raises what :meth:`KnowledgeBase.ask_text` raises."""
+        rows = self.kb.ask_text(f"findall({template}, ({goal}), L__)")
+        return list(rows[0]["L__"]) if rows else []
+
     def instances(self, cls: str) -> list[str]:
+        """Every instance of ``cls`` (through the hierarchy), sorted; as
+        :meth:`KnowledgeBase.instances` in one findall."""
+        from kbengine.terms import is_name
+
         if cls not in self._inst:
             try:
-                self._inst[cls] = [str(e) for e in self.kb.instances(cls)]
+                if not is_name(cls):
+                    raise ValueError(cls)
+                found = self.collect("E", f"type_of(E, {_atom(cls)})")
+                self._inst[cls] = sorted({str(e) for e in found})
             except Exception:  # noqa: BLE001 - an unknown class has no instances
                 self._inst[cls] = []
         return self._inst[cls]
 
     def count_instances(self, cls: str) -> int:
-        try:
-            return int(self.kb.count("type_of", self.Var("E"), cls))
-        except Exception:  # noqa: BLE001
-            return 0
+        if cls in self._inst:
+            return len(self._inst[cls])
+        if cls not in self._count:
+            try:
+                self._count[cls] = int(self.kb.count("type_of", self.Var("E"), cls))
+            except Exception:  # noqa: BLE001
+                self._count[cls] = 0
+        return self._count[cls]
 
     def members(self, names: Iterable[str], cls: str) -> list[str]:
         """Those of ``names`` that are instances of ``cls`` (one query)."""
-        from kbengine.terms import quote
 
         names = sorted(set(names))
         if not names:
@@ -301,10 +336,9 @@ class _View:
         if cls in self._inst:
             inst = set(self._inst[cls])
             return [n for n in names if n in inst]
-        goal = (f"member(E, [{', '.join(quote(n) for n in names)}]), "
-                f"type_of(E, {quote(cls)})")
+        goal = f"member(E, [{', '.join(_atom(n) for n in names)}]), type_of(E, {_atom(cls)})"
         try:
-            return sorted({str(r["E"]) for r in self.kb.ask_text(goal)})
+            return sorted({str(e) for e in self.collect("E", goal)})
         except Exception:  # noqa: BLE001 - fall back to the full list
             inst = set(self.instances(cls))
             return [n for n in names if n in inst]
@@ -322,14 +356,13 @@ class _View:
     def first_not_existing(self, names: Sequence[str]) -> str | None:
         """The first of ``names`` that is no entity of the KB, or None (one query for all;
         the same answer as :meth:`exists` name by name)."""
-        from kbengine.terms import quote
 
         if self._all is not None:
             return next((n for n in names if n not in self._all), None)
         todo = [n for n in names if n not in self._types]
         found: str | None = None
         if todo:
-            goal = (f"once((member(E, [{', '.join(quote(n) for n in todo)}]), "
+            goal = (f"once((member(E, [{', '.join(_atom(n) for n in todo)}]), "
                     f"\\+ type_of(E, _)))")
             try:
                 rows = self.kb.ask_text(goal)
@@ -401,7 +434,12 @@ class _View:
     def with_property(self, key: str, value: str) -> set[str]:
         k = (key, value)
         if k not in self._props:
-            self._props[k] = {str(r["E"]) for r in self.ask("prop", self.Var("E"), key, value)}
+
+            try:
+                found = self.collect("E", f"prop(E, {_atom(key)}, {_atom(value)})")
+                self._props[k] = {str(e) for e in found}
+            except Exception:  # noqa: BLE001 - a key the KB does not know has no facts
+                self._props[k] = set()
         return self._props[k]
 
     def property_values(self, key: str) -> dict[str, str]:

@@ -148,3 +148,18 @@ def test_unseen_changes_and_waiting_alter_the_world_not_the_beliefs() -> None:
     sandy.do_step(Step(3, "change", {"remove": "hammer1"}))
     assert not sandy.world.has("hammer1")
     assert not sandy.kb.holds("on", "sd1", "platform_c")  # the robot did not see any of it
+
+
+@pytest.mark.parametrize("text, relation, ground", [
+    ("move to the left of platform b", "left_of", "platform_b"),
+    ("go behind platform b", "behind", "platform_b"),
+    ("go to the right of platform a", "right_of", "platform_a"),
+])
+def test_motion_to_a_region_ends_inside_it(text: str, relation: str, ground: str) -> None:
+    import qsr
+
+    spatial = robot("spatial")
+    out = spatial.hear(text, speaker="daniele")
+    assert out.status == "done", out.failures
+    result = qsr.evaluate(relation, spatial._robot_region(), [spatial._true_region(ground)])
+    assert result.holds, result.explanation
