@@ -694,8 +694,14 @@ class Robot:
             self.last_net = net
             outcome, failure = self._run_net(net, speaker, deadline)
             if outcome == "goal":
-                if all(self._goal_believed(g) for g in [tuple(self.alias.get(a, a) for a in g) for g in goals]):
+                current = [tuple(self.alias.get(a, a) for a in g) for g in goals]
+                missing = [g for g in current if not self._goal_believed(g)]
+                if not missing:
                     return "done", first, failures
+                if plan_strings in self.plans[:-1]:  # the same plan again would end the same way
+                    failures.append("the plan ran to its end but "
+                                    + ", ".join(self._describe_goal(g) for g in missing) + " does not hold")
+                    return "failed", first, failures
                 continue
             failures.append(failure or outcome)
             if self.world.time >= deadline:
@@ -959,6 +965,11 @@ class Robot:
         from kbengine import planning_snapshot
 
         return planning_snapshot.build(self)
+
+    def _describe_goal(self, goal: tuple[str, ...]) -> str:
+        if goal[0] == "robot_at" and goal[1] in self._regions:
+            return f"robot {self._regions[goal[1]]}({goal[1]})"
+        return _fmt_fact(goal)
 
     def _goal_believed(self, goal: tuple[str, ...]) -> bool:
         pred, *args = goal

@@ -434,7 +434,6 @@ class _View:
     def with_property(self, key: str, value: str) -> set[str]:
         k = (key, value)
         if k not in self._props:
-
             try:
                 found = self.collect("E", f"prop(E, {_atom(key)}, {_atom(value)})")
                 self._props[k] = {str(e) for e in found}
@@ -1344,14 +1343,16 @@ def ground(parse: ParseResult, kb: Any, geometry: Mapping[str, Any] | None = Non
         return base
     view = _View(kb)
     outcomes: list[_ReadingOutcome] = []
+    grounders: list[_Grounder] = []
     for frames in parse.readings:
         g = _Grounder(view, geometry, speaker=speaker, robot=robot, use_qsr=use_qsr,
                       pointed=pointed, context=context or {}, fixed=fixed or {})
-        out = _ground_reading(g, frames)
-        out.question = _question_for(g, out, frames) if out.pending else None
-        outcomes.append(out)
+        outcomes.append(_ground_reading(g, frames))
+        grounders.append(g)
     idx = _choose(outcomes)
     chosen = outcomes[idx]
+    if chosen.pending:  # only the chosen reading's question is ever asked
+        chosen.question = _question_for(grounders[idx], chosen, parse.readings[idx])
     result = _result_of(base, chosen, parse.readings[idx], idx)
     for j, out in enumerate(outcomes):
         if j != idx:

@@ -153,7 +153,7 @@ def test_unseen_changes_and_waiting_alter_the_world_not_the_beliefs() -> None:
 @pytest.mark.parametrize("text, relation, ground", [
     ("move to the left of platform b", "left_of", "platform_b"),
     ("go behind platform b", "behind", "platform_b"),
-    ("go to the right of platform a", "right_of", "platform_a"),
+    ("go to the left of platform c", "left_of", "platform_c"),
 ])
 def test_motion_to_a_region_ends_inside_it(text: str, relation: str, ground: str) -> None:
     import qsr
@@ -163,3 +163,11 @@ def test_motion_to_a_region_ends_inside_it(text: str, relation: str, ground: str
     assert out.status == "done", out.failures
     result = qsr.evaluate(relation, spatial._robot_region(), [spatial._true_region(ground)])
     assert result.holds, result.explanation
+
+
+def test_an_unreachable_region_fails_with_a_reason() -> None:
+    spatial = robot("spatial")
+    # the right of platform A (its own right, facing down) is the wall: no pose there
+    out = spatial.hear("go to the right of platform a", speaker="daniele")
+    assert out.status == "failed"
+    assert "right_of(platform_a)" in out.reply
