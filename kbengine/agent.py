@@ -41,7 +41,7 @@ MAX_PLANS = 8
 #: Simulated seconds one command may take before the robot gives up.
 COMMAND_TIME_LIMIT = 600.0
 #: Classes whose instances the planner treats as containers (things hold objects in them).
-CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "bag", "case", "cup", "mug")
+CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "case")
 #: Where an action leaves its object: (relation, holder); holder None = the action's second
 #: argument (the support, container or person), "robot" = in the robot's gripper.
 ACTION_EFFECTS: dict[str, tuple[str, str | None]] = {
@@ -158,6 +158,7 @@ class Robot:
         self._speaker: str | None = None
         self._failure: str | None = None
         self._regions: dict[str, str] = {}
+        self._followed: set[str] = set()
         self._load_knowledge(skip_knowledge)
         if self.affordances is not None and not skip_knowledge:
             self._store_affordances()
@@ -553,7 +554,8 @@ class Robot:
         self._introduce_hypotheticals(hypothetical)
         # "move to the left of the table": the goal is a region around a ground entity
         self._regions = {ground: relation for relation, ground in (getattr(result, "regions", {}) or {}).values()}
-        goals_by_frame = self._goals_of_result(result, frames, speaker)
+        self._followed = set()
+        goals_by_frame = _drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
             return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
@@ -607,10 +609,18 @@ class Robot:
     def _goals_of_result(self, result: Any, frames: Sequence[Any], speaker: str | None) -> list[list[tuple[str, ...]]]:
         """One goal list per grounded frame (a coordinated command has several)."""
         grounded_frames = list(getattr(result, "frames", []) or [])
-        if grounded_frames:
-            goals = [self.goals_for(f, dict(f.roles), speaker) for f in grounded_frames]
-        else:
-            goals = [self.goals_for(f, dict(result.roles), speaker) for f in frames]
+        goals = []
+        for frame in grounded_frames or frames:
+            roles = dict(frame.roles) if grounded_frames else dict(result.roles)
+            groups = dict(getattr(frame, "groups", {}) or {}) if grounded_frames else {}
+            members = groups.get("Theme") or []
+            if len(members) > 1:  # "the bottles": the same goal for each of them
+                frame_goals = []
+                for member in members:
+                    frame_goals += self.goals_for(frame, {**roles, "Theme": member}, speaker)
+                goals.append(frame_goals)
+            else:
+                goals.append(self.goals_for(frame, roles, speaker))
         return [g for g in goals if g]
 
     def _introduce_hypotheticals(self, hypothetical: Mapping[str, str]) -> None:
@@ -635,6 +645,8 @@ class Robot:
         goal = frame_roles.get("Goal")
         person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
         if name in ("Bringing", "Giving"):
+            if goal and self._is_area(goal):  # "take it to the bathroom": carry it there
+                return [("holding", theme), ("robot_at", goal)] if theme else []
             if goal and goal not in self.world.people and goal != speaker:
                 return [self._placement_goal(theme, goal)] if theme else []
             target = person or goal or speaker
@@ -642,6 +654,8 @@ class Robot:
         if name == "Placing":
             if not (theme and goal):
                 return []
+            if self._is_area(goal):
+                return [("holding", theme), ("robot_at", goal)]
             return [self._placement_goal(theme, goal)]
         if name == "Taking":
             return [("holding", theme)] if theme else []
@@ -665,6 +679,11 @@ class Robot:
         if self._is_container(goal):
             return ("in", theme, goal)
         return ("on", theme, goal)
+
+    def _is_area(self, name: str) -> bool:
+        """A room or area (a location): things are brought *into* it, not put on it."""
+        types = set(self.kb.type_of(name))
+        return bool(types & {"location", "room", "area"}) and "object" not in types
 
     def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
@@ -817,6 +836,8 @@ class Robot:
             found = getattr(action, "found", None) or obj
             self._identify(obj, found, place)
             return
+        if name == "follow":
+            self._followed.add(args[0])
         effect = ACTION_EFFECTS.get(name)
         if effect is not None:
             obj, other = args
@@ -828,12 +849,17 @@ class Robot:
             self._commit(changes, f"record the effect of {name}({', '.join(args)})")
         self.narrate(f"Sandy finished {name}({', '.join(args)})")
 
-    def on_action_failure(self, name: str, args: tuple[str, ...], reason: str) -> None:
+    #: Failures that mean the object is not where it was believed (others -- blocked, not
+    #: near, hand full -- say nothing about where it is).
+    ABSENCE_FAILURES = (None, "object_missing", "not_found")
+
+    def on_action_failure(self, name: str, args: tuple[str, ...], reason: str, *,
+                          kind: str | None = None) -> None:
         """A failed action teaches the robot something: absent objects are recorded."""
         self._failure = f"{name}({', '.join(args)}) failed: {reason}"
         self.narrate(f"Sandy: {self._failure}")
         self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
-        if name in ("search", "pick", "take_out"):
+        if name in ("search", "pick", "take_out") and kind in self.ABSENCE_FAILURES:
             obj, place = args
             relation = "not_in" if (name == "take_out" or self._is_container(place)) else "not_on"
             with self.kb.transaction() as tx:
@@ -980,9 +1006,11 @@ class Robot:
                 ground = self._true_region(args[0])
                 return ground is not None and qsr.evaluate(
                     self._regions[args[0]], self._robot_region(), [ground]).holds
+            if self._is_area(args[0]):
+                return self.world.holds(f"at(robot, {args[0]})")
             return self.world.holds(f"near(robot, {args[0]})")
         if pred == "followed":
-            return False
+            return args[0] in self._followed
         return self.kb.holds(pred, *args)
 
     # ------------------------------------------------------------------ artifacts
@@ -1025,6 +1053,7 @@ class _KBAction:
         self.failure_reason: str | None = None
         self.found: str | None = None
         self.started = False
+        self.approached = False
         self.notes: set[str] = set()
 
     def _resolved(self) -> tuple[str, ...]:
@@ -1059,6 +1088,16 @@ class _KBAction:
             return sim2d.ActionStatus.RUNNING
         self.resolving = None
         args = self._resolved()
+        if self.action_name in ("pick", "take_out") and not self.approached \
+                and self.robot.world.has(args[0]) \
+                and not self.robot.world.holds(f"near(robot, {args[0]})"):
+            # the support is big (a table): step up to the object itself, at its afforded pose
+            self.approached = True
+            self.resolving = ""
+            self.inner = sim2d.make_action(self.robot.world, "goto", (args[0],),
+                                           affordances=self.robot.affordances)
+            self.inner.start()
+            return sim2d.ActionStatus.RUNNING
         self.robot.on_action_start(self.action_name, args)
         if self.action_name == "search":
             self.inner = _SearchAction(self.robot, *args)
@@ -1083,6 +1122,8 @@ class _KBAction:
                 self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
                 self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason)
                 return status
+            if name == "SUCCEEDED" and self.resolving == "":  # stood up to the object
+                return self._next()
             if name == "SUCCEEDED":
                 placeholder = self.resolving
                 support = self.robot._believed_support(placeholder) or ""
@@ -1101,7 +1142,9 @@ class _KBAction:
             self.robot.on_action_success(self.action_name, self._resolved(), self)
         elif name == "FAILED":
             self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
-            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason)
+            kind = getattr(getattr(self.inner, "failure", None), "value", None)
+            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason,
+                                         kind=kind)
         return status
 
     def interrupt(self) -> None:
@@ -1186,6 +1229,19 @@ class _SearchAction:
 
     def resume(self) -> None:
         self.interrupted = False
+
+
+def _drop_implied(goals_by_frame: list[list[tuple[str, ...]]]) -> list[list[tuple[str, ...]]]:
+    """Coordinated commands: "take the bottles and bring them to the side table" -- taking
+    each bottle is a step of bringing it, so a ``holding(X)`` goal is dropped when a later
+    frame has a goal about X (one gripper cannot hold both bottles at once anyway)."""
+    out = []
+    for i, goals in enumerate(goals_by_frame):
+        later = {a for gs in goals_by_frame[i + 1:] for g in gs for a in g[1:]}
+        kept = [g for g in goals if not (g[0] == "holding" and g[1] in later)]
+        if kept:
+            out.append(kept)
+    return out
 
 
 def _var(name: str) -> Any:

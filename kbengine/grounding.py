@@ -205,13 +205,19 @@ _OPERATOR_ATOMS = frozenset({
 })  # fmt: skip
 
 
+def _plain_name(name: str) -> bool:
+    from kbengine.terms import is_name
+
+    return is_name(name) and name not in _OPERATOR_ATOMS
+
+
 def _atom(name: str) -> str:
     """``name`` as a Prolog atom in a goal text: bare when it is a plain name (a goal text
     without quotes is sent to the KB without escaping it character by character), quoted
     otherwise (:func:`kbengine.terms.quote`)."""
-    from kbengine.terms import is_name, quote
+    from kbengine.terms import quote
 
-    return name if is_name(name) and name not in _OPERATOR_ATOMS else quote(name)
+    return name if _plain_name(name) else quote(name)
 
 
 # =========================================================================== map index
@@ -288,6 +294,7 @@ class _View:
         self._ancestors: dict[str, list[str]] = {}
         self._all: set[str] | None = None
         self._count: dict[str, int] = {}
+        self._props_of: dict[str, dict[str, str]] = {}
 
     def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
         try:
@@ -418,6 +425,44 @@ class _View:
             self._rel_to[key] = xs
         return self._rel_to[key]
 
+    def rows_for(self, names: Sequence[str], goal: str, var: str) -> list[dict[str, Any]]:
+        """The solutions of ``member(<var>, names), <goal>`` (one query for all ``names``;
+        for each name the solutions come in the order ``goal`` alone gives them)."""
+        if not names:
+            return []
+        text = f"member({var}, [{', '.join(_atom(n) for n in names)}]), {goal}"
+        return self.kb.ask_text(text)
+
+    def prefetch_related(self, rel: str, grounds: Sequence[str]) -> None:
+        """Fill :meth:`related_to` for every one of ``grounds`` with one query (two for
+        ``in``); on any error nothing is filled (each is then asked alone)."""
+        todo = [g for g in dict.fromkeys(grounds) if (rel, g) not in self._rel_to]
+        if len(todo) < 2 or not _plain_name(rel):
+            return
+        preds = (rel, "at") if rel == "in" else (rel,)
+        found: dict[str, set[str]] = {g: set() for g in todo}
+        try:
+            for pred in preds:
+                for r in self.rows_for(todo, f"{pred}(X, G)", "G"):
+                    found[str(r["G"])].add(str(r["X"]))
+        except Exception:  # noqa: BLE001 - a predicate the KB does not know: ask one by one
+            return
+        for g, xs in found.items():
+            self._rel_to[(rel, g)] = xs
+
+    def prefetch_props(self, entities: Sequence[str]) -> None:
+        """Fill :meth:`props` for every one of ``entities`` with one query."""
+        todo = [e for e in dict.fromkeys(entities) if e not in self._props_of]
+        if len(todo) < 2:
+            return
+        found: dict[str, dict[str, str]] = {e: {} for e in todo}
+        try:
+            for r in self.rows_for(todo, "prop(E, K, V)", "E"):
+                found[str(r["E"])][str(r["K"])] = str(r["V"])
+        except Exception:  # noqa: BLE001 - ask one by one
+            return
+        self._props_of.update(found)
+
     def locations(self) -> dict[str, list[tuple[str, str]]]:
         """entity -> [(relation, support)] for on/in/held_by/at (one query each)."""
         if self._loc is None:
@@ -448,8 +493,10 @@ class _View:
         return self._prop_all[key]
 
     def props(self, entity: str) -> dict[str, str]:
-        return {str(r["K"]): str(r["V"]) for r in self.ask("prop", entity, self.Var("K"),
-                                                             self.Var("V"))}
+        if entity not in self._props_of:
+            self._props_of[entity] = {str(r["K"]): str(r["V"]) for r in self.ask(
+                "prop", entity, self.Var("K"), self.Var("V"))}
+        return dict(self._props_of[entity])
 
     def held_by(self, entity: str) -> str | None:
         rows = self.ask("held_by", entity, self.Var("P"))
@@ -1511,11 +1558,13 @@ def make_question(view: Any, geometry: Mapping[str, Any], head: str | None,
 def describe_candidates(view: _View, geometry: Mapping[str, Any],
                         candidates: Sequence[str]) -> dict[str, str]:
     """For each candidate, a description that tells it from the others."""
+    view.prefetch_props(candidates)
     props = {c: view.props(c) for c in candidates}
     keys = sorted({k for p in props.values() for k in p if k not in ("owner",)})
     distinguishing = [k for k in keys
                       if len({props[c].get(k) for c in candidates}) > 1]
-    locs = {c: [(r, s) for r, s in _location(view, c) if r in ("on", "in", "at")]
+    located = _locations_of(view, candidates)
+    locs = {c: [(r, s) for r, s in located[c] if r in ("on", "in", "at")]
             for c in candidates}
     loc_differs = len({tuple(v) for v in locs.values()}) > 1
     landmarks = _landmarks(view, geometry, candidates)
@@ -1543,12 +1592,30 @@ def _location(view: _View, entity: str) -> list[tuple[str, str]]:
     return out
 
 
+def _locations_of(view: _View, entities: Sequence[str]) -> dict[str, list[tuple[str, str]]]:
+    """:func:`_location` of each of ``entities``, with one query per relation."""
+    names = list(dict.fromkeys(entities))
+    if len(names) < 2:
+        return {e: _location(view, e) for e in names}
+    out: dict[str, list[tuple[str, str]]] = {e: [] for e in names}
+    for pred in ("on", "in", "at"):
+        try:
+            rows = view.rows_for(names, f"{pred}(E, Y)", "E")
+        except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+            rows = []
+        for r in rows:
+            out[str(r["E"])].append((pred, str(r["Y"])))
+    return out
+
+
 def _landmarks(view: _View, geometry: Mapping[str, Any], candidates: Sequence[str]
                ) -> dict[str, str]:
     """What stands next to each candidate ("next to the outer wall", "by door 1") and
     what lies on it ("with box C on it")."""
     cand_set = set(candidates)
     on_candidate: dict[str, list[str]] = {}
+    for rel in ("on", "in"):
+        view.prefetch_related(rel, candidates)
     for c in candidates:
         for rel in ("on", "in"):
             for x in sorted(view.related_to(rel, c)):

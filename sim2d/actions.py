@@ -37,8 +37,13 @@ from shapely.geometry import Point
 from .bodies import Pose, wrap_degrees
 from .errors import UnknownActionError
 from .navigation import PathFollower, nearest_free, plan_path
-from .world import NEAR_DISTANCE, World
+from .world import World
 from .worldfile import EntityKind
+
+#: How far from the robot's centre its arm reaches an object's footprint (metres). Longer
+#: than :data:`NEAR_DISTANCE` (the ``near`` fact of expectations): standing at a table's
+#: edge the robot can still reach the middle of it.
+ARM_REACH = 1.0
 
 __all__ = [
     "ActionStatus",
@@ -213,7 +218,7 @@ class SituatedAction:
         return True
 
     def _near(self, name: str) -> bool:
-        return self.world.distance_to("robot", name) <= NEAR_DISTANCE
+        return self.world.distance_to("robot", name) <= ARM_REACH
 
 
 class _Driver:
@@ -429,8 +434,8 @@ class _Timed(SituatedAction):
         if not self._near(name):
             d = self.world.distance_to("robot", name)
             self._fail(FailureKind.NOT_NEAR,
-                       f"the robot is not near {name} ({d:.2f} m away, needs "
-                       f"{NEAR_DISTANCE} m)")
+                       f"the robot is not near {name} ({d:.2f} m away, its arm reaches "
+                       f"{ARM_REACH} m)")
             return False
         return True
 
