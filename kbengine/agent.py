@@ -1002,6 +1002,8 @@ class Robot:
         if pred == "holding":
             return self.kb.holds("held_by", args[0], "robot")
         if pred == "robot_at":
+            if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
+                return self.world.holds(f"in_front_of(robot, {args[0]})")
             if args[0] in self._regions:
                 ground = self._true_region(args[0])
                 return ground is not None and qsr.evaluate(
@@ -1088,9 +1090,14 @@ class _KBAction:
             return sim2d.ActionStatus.RUNNING
         self.resolving = None
         args = self._resolved()
+        world = self.robot.world
         if self.action_name in ("pick", "take_out") and not self.approached \
-                and self.robot.world.has(args[0]) \
-                and not self.robot.world.holds(f"near(robot, {args[0]})"):
+                and world.has(args[0]) and world.has(args[1]) \
+                and world.holds(f"{'on' if self.action_name == 'pick' else 'in'}({args[0]}, {args[1]})") \
+                and world.holds(f"near(robot, {args[1]})") \
+                and not world.holds(f"near(robot, {args[0]})"):
+            # (only when the object is there, in sight on the support the robot stands at;
+            # elsewhere the manipulation fails honestly and the robot revises its beliefs)
             # the support is big (a table): step up to the object itself, at its afforded pose
             self.approached = True
             self.resolving = ""

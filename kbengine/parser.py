@@ -733,6 +733,116 @@ def _readings(toks: list[_Tok]) -> list[list[Frame]]:
 
 
 def _parse_trees(rendered: str, start: str) -> list[Tree]:
+    """Every reading's tree of the tag sequence ``rendered``.
+
+    The trees depend only on the *kinds* of the tags (``sg.mug`` and ``sg.box`` are both
+    an SG terminal), so the sequence is parsed once per kind sequence in its canonical
+    form (:func:`_canonical`, memoised by :func:`_canonical_trees`) and the trees are
+    rebound to the actual tags and their positions (:func:`_rebind`); the result is the
+    same as parsing ``rendered`` itself, without repeating the Earley parse (20-50 ms)
+    for every "take the mug on table 3" / "take the box on table 5".
+    """
+    tags = rendered.split(" ")
+    canonical = _canonical(tags)
+    if canonical is not None:
+        trees = _canonical_trees(" ".join(canonical), start)
+        rebound = _rebind_all(trees, canonical, tags)
+        if rebound is not None:
+            return rebound
+    return _parse_trees_direct(rendered, start)
+
+
+#: The canonical tag of each kind of value-bearing terminal of the grammar.
+_CANONICAL_TAGS = {"SG": "sg.x", "PL": "pl.x", "NAME": "name.x", "ADJ": "adj.x.x",
+                   "UNK": "unk.x", "NUM": "num.0"}
+
+
+@lru_cache(maxsize=1)
+def _value_terminals() -> tuple[tuple[str, re.Pattern[str]], ...]:
+    """(terminal name, compiled pattern) of the grammar's value-bearing terminals."""
+    out = []
+    for term in _lark().terminals:
+        if term.name in _CANONICAL_TAGS:
+            out.append((term.name, re.compile(term.pattern.to_regexp())))
+    return tuple(out)
+
+
+def _canonical(tags: list[str]) -> list[str] | None:
+    """The tags with every value-bearing tag replaced by its kind's canonical tag, or None
+    when some tag is neither a grammar word nor exactly one value terminal (that sequence
+    is parsed as it is)."""
+    keywords = grammar_words()
+    terminals = _value_terminals()
+    out: list[str] = []
+    for tag in tags:
+        if tag in keywords:
+            out.append(tag)
+            continue
+        kinds = [name for name, pat in terminals if pat.fullmatch(tag)]
+        if len(kinds) != 1:
+            return None
+        out.append(_CANONICAL_TAGS[kinds[0]])
+    return out
+
+
+@lru_cache(maxsize=512)
+def _canonical_trees(canonical: str, start: str) -> tuple[Tree, ...]:
+    """The trees of a canonical tag sequence (memoised; never handed out unrebound)."""
+    return tuple(_parse_trees_direct(canonical, start))
+
+
+def _rebind_all(trees: tuple[Tree, ...], canonical: list[str], tags: list[str]
+                ) -> list[Tree] | None:
+    """Copies of ``trees`` (parsed from ``canonical``) with the tokens and positions of
+    ``tags``; None if some position does not fall on a tag boundary."""
+    starts: dict[int, int] = {}
+    ends: dict[int, int] = {}
+    pos = 0
+    for i, tag in enumerate(canonical):
+        starts[pos] = i
+        ends[pos + len(tag)] = i
+        pos += len(tag) + 1
+    real: list[int] = []
+    pos = 0
+    for tag in tags:
+        real.append(pos)
+        pos += len(tag) + 1
+    try:
+        return [_rebind(t, starts, ends, real, tags) for t in trees]
+    except KeyError:
+        return None
+
+
+def _rebind(tree: Tree, starts: dict[int, int], ends: dict[int, int], real: list[int],
+            tags: list[str]) -> Tree:
+    children: list[Any] = []
+    for c in tree.children:
+        if isinstance(c, Tree):
+            children.append(_rebind(c, starts, ends, real, tags))
+        elif isinstance(c, Token):
+            i = starts[c.start_pos]
+            p = real[i]
+            children.append(Token(c.type, tags[i], start_pos=p, line=1, column=p + 1,
+                                  end_line=1, end_column=p + len(tags[i]) + 1,
+                                  end_pos=p + len(tags[i])))
+        else:
+            children.append(c)
+    out = Tree(tree.data, children)
+    meta = tree.meta
+    if not getattr(meta, "empty", True):
+        i, j = starts[meta.start_pos], ends[meta.end_pos]
+        m = out.meta
+        m.empty = False
+        m.start_pos, m.line, m.column = real[i], 1, real[i] + 1
+        m.end_pos = real[j] + len(tags[j])
+        m.end_line, m.end_column = 1, m.end_pos + 1
+        for attr in ("orig_expansion", "match_tree"):
+            if hasattr(meta, attr):
+                setattr(m, attr, getattr(meta, attr))
+    return out
+
+
+def _parse_trees_direct(rendered: str, start: str) -> list[Tree]:
     try:
         tree = _lark().parse(rendered, start=start)
     except LarkError:
