@@ -1,7 +1,8 @@
 """``sandy kb export|import`` -- a semantic map's knowledge as RDF (spec/cli.md; thesis 4.1).
 
-Until the scenario loader exists, the scenario file is read here with :mod:`tomllib`,
-using only its ``[knowledge]`` section and the ``[world]`` entities, people and named walls.
+The scenario is read with the shared loader (:mod:`kbengine.scenario`), so an invalid file
+is reported as ``FILE:LINE: field: ...`` and the exported knowledge is exactly the initial
+KB of ``sandy run``.
 """
 
 from __future__ import annotations
@@ -9,11 +10,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tomllib
 from pathlib import Path
 from typing import Any
 
-from kbengine.errors import KBError, KBInputError
+from kbengine.errors import KBError
 
 
 def register(sub: Any) -> None:
@@ -36,38 +36,17 @@ def register(sub: Any) -> None:
     im.set_defaults(func=import_command)
 
 
-def read_scenario_knowledge(path: Path) -> tuple[dict, list[dict], list[dict]]:
-    """The ``[knowledge]`` table, the world entities (named walls included) and people."""
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise KBInputError(f"{path}: cannot read: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise KBInputError(f"{path}: not valid TOML: {exc}") from None
-    world = data.get("world", {})
-    knowledge = data.get("knowledge", {})
-    if not isinstance(world, dict) or not isinstance(knowledge, dict):
-        raise KBInputError(f"{path}: [world] and [knowledge] must be tables")
-    entities = [dict(e) for e in world.get("entities", []) if isinstance(e, dict)]
-    for wall in world.get("walls", []):
-        if isinstance(wall, dict) and "name" in wall:
-            entities.append({"name": wall["name"], "class": "wall"})
-    people = [dict(p) for p in world.get("people", []) if isinstance(p, dict)]
-    return knowledge, entities, people
-
-
 def export_command(args: argparse.Namespace) -> int:
-    """Load the scenario's knowledge into a fresh KB and write it as RDF."""
-    from kbengine.kb import KnowledgeBase
+    """Load the scenario's initial knowledge (as ``sandy run`` does) and write it as RDF."""
+    from kbengine.commands.understand import scenario_robot
 
     try:
-        knowledge, entities, people = read_scenario_knowledge(args.scenario)
-        with KnowledgeBase() as kb:
-            kb.load_knowledge(knowledge, entities=entities, people=people)
-            kb.export_rdf(args.output, args.format)
-            summary = {"file": str(args.output), "format": args.format,
-                       "classes": len(kb.classes()), "instances": len(kb.instances()),
-                       "facts": len(kb.facts())}
+        kb = scenario_robot(args.scenario).kb
+        kb.export_rdf(args.output, args.format)
+        summary = {"file": str(args.output), "format": args.format,
+                   "classes": len(kb.classes()), "instances": len(kb.instances()),
+                   "facts": len(kb.facts())}
+        kb.close()
     except KBError as exc:
         print(f"sandy kb export: {exc}", file=sys.stderr)
         return 2

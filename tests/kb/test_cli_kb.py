@@ -62,7 +62,7 @@ def test_bad_input_exits_2_with_one_message(tmp_path, capsys):
     bad.write_text("x = [")
     assert main(["kb", "export", str(bad), "-o", str(tmp_path / "o.ttl")]) == 2
     err = capsys.readouterr().err
-    assert "not valid TOML" in err and "Traceback" not in err
+    assert f"{bad}:1: (file): invalid TOML" in err and "Traceback" not in err
     assert main(["kb", "import", str(tmp_path / "missing.ttl"), "--into",
                  str(tmp_path / "d")]) == 2
     assert "no such file" in capsys.readouterr().err
