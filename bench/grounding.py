@@ -3,9 +3,11 @@
 For each map size: a seeded random flat-world of platforms, boxes, tables, chairs, mugs and
 doors inside an outer wall; a few platforms are yellow, mugs stand on tables. Commands
 with spatial relations are parsed once and grounded repeatedly (``learn=False`` so the KB
-stays the same); the script prints p50/p99 of ``ground()`` per command and size, the ratio
-of the p50 to the 100-entity p50 measured in the same run, and the n log n ratio it is
-compared with. Aim: p50 <= 10 ms at 1k, <= 50 ms at 10k.
+stays the same); the script prints p50/p99 of ``ground()`` -- reading the clarification
+question included, as the agent does -- per command and size, the ratio of the p50 to the
+100-entity p50 measured in the same run, and the n log n ratio it is compared with. Aim:
+p50 <= 10 ms at 1k, <= 50 ms at 10k. For reference, the parse time of a command the first
+time its kinds of words are seen (the Earley parse) and when they were seen before.
 
 Run: ``.venv/bin/python bench/grounding.py [--repeat N] [--sizes 100,1000,10000]``.
 """
@@ -26,6 +28,7 @@ import numpy as np  # noqa: E402
 from shapely.geometry import LineString  # noqa: E402
 
 import qsr  # noqa: E402
+from kbengine import parser  # noqa: E402
 from kbengine.grounding import ground  # noqa: E402
 from kbengine.kb import KnowledgeBase  # noqa: E402
 from kbengine.lexicon import Lexicon  # noqa: E402
@@ -111,6 +114,7 @@ def main() -> None:
             for _ in range(args.repeat):
                 t = time.perf_counter()
                 r = ground(parsed, kb, geometry, speaker="dan", learn=False)
+                _ = r.question  # built on first reading; the agent always reads it
                 times.append((time.perf_counter() - t) * 1000)
                 status = r.status.value
             p50, p99 = percentile(times, 50), percentile(times, 99)
@@ -126,10 +130,19 @@ def main() -> None:
         nlogn = (n * math.log(n)) / (n0 * math.log(n0))
         print(f"median p50 at {n} / at {n0}: x{summary[n] / summary[n0]:.1f} "
               f"(n log n would be x{nlogn:.1f})")
-    t = time.perf_counter()
-    for _ in range(20):
-        parse(COMMANDS[0], Lexicon.from_lists(classes=["platform", "wall"]))
-    print(f"parse (for reference): {(time.perf_counter() - t) / 20 * 1000:.1f} ms per command")
+    lex = Lexicon.from_lists(classes=["platform", "wall", "mug", "table", "box", "door"])
+    cold, warm = [], []
+    for text in COMMANDS * 5:
+        parser._canonical_trees.cache_clear()
+        t = time.perf_counter()
+        parse(text, lex)
+        cold.append((time.perf_counter() - t) * 1000)
+        t = time.perf_counter()
+        parse(text.replace("3", "4").replace("1", "2").replace("yellow", "red"), lex)
+        warm.append((time.perf_counter() - t) * 1000)
+    print(f"parse (for reference), median per command: {statistics.median(cold):.1f} ms the "
+          f"first time its kinds of words are seen (Earley), {statistics.median(warm):.2f} ms "
+          f"for the same kinds of words again (trees reused)")
 
 
 if __name__ == "__main__":

@@ -44,6 +44,17 @@ unchanged. Exactly these facts are learned:
   ``instance_of(X, platform)`` when X's class was unknown or more general,
   ``color(X, yellow)``.
 
+**Speed in large maps** (bench/grounding.py: p50 a few ms at 10k entities). The KB is
+asked few, selective queries, never one per candidate: candidates of a large class are
+seeded by the expression's most selective constraint (a property value joined with the
+class in one query; the things on/in a ground; the entities of the map near a ground);
+a large class none of which is known to stand in the expression's on/in relation is
+counted, not listed; lists come back as one ``findall`` term; the names a question
+describes are asked about together; a fresh name (``box_2001``) is found with a query
+per growing batch of names. The STRtree over the whole map M_s is built once per
+geometry mapping and rebuilt when the mapping changes (:class:`_MapTreeCache`). The
+clarification question is built when ``GroundingResult.question`` is first read.
+
 **Hypothetical referents.** A Theme of a known class with no known instance ("bring me the
 slotted screwdriver" before any was seen) is still grounded: the role is bound to a new
 name ``slotted_screwdriver_1``, listed in ``GroundingResult.hypothetical`` (placeholder
@@ -55,9 +66,9 @@ from __future__ import annotations
 
 import enum
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from kbengine.lexicon import humanize
 from kbengine.parser import Frame, ParseResult, ParseStatus, RefExpr, Relation
@@ -191,6 +202,34 @@ class GroundingResult:
         return out
 
 
+def _get_question(self: GroundingResult) -> str | None:
+    state = self.__dict__
+    make = state.pop("_make_question", None)
+    if make is not None:
+        state["_question"] = make()
+    return state.get("_question")
+
+
+def _set_question(self: GroundingResult, value: str | None) -> None:
+    self.__dict__.pop("_make_question", None)
+    self.__dict__["_question"] = value
+
+
+def _defer_question(result: GroundingResult, make: Callable[[], str | None]) -> None:
+    """Let ``result.question`` be built by ``make`` when first read (it describes the
+    candidates with several KB queries; the thought experiment of 6.3.1 never reads it)."""
+    result.__dict__.pop("_question", None)
+    result.__dict__["_make_question"] = make
+
+
+if not TYPE_CHECKING:
+    # ``question`` stays a dataclass field (constructor, replace, fields); reading it
+    # builds a deferred question once, from the KB and map as they are then -- ground()
+    # leaves the KB unchanged when it defers one (an AMBIGUOUS result learns nothing).
+    GroundingResult.question = property(_get_question, _set_question,
+                                        doc="The clarification question, or None.")
+
+
 def format_fact(fact: Sequence[Any]) -> str:
     """``("on", "box_1", "platform_a")`` -> ``"on(box_1, platform_a)"``."""
     pred, *args = tuple(fact)
@@ -295,6 +334,8 @@ class _View:
         self._all: set[str] | None = None
         self._count: dict[str, int] = {}
         self._props_of: dict[str, dict[str, str]] = {}
+        self._seed_goals: dict[frozenset[str], str] = {}
+        self._loc_of: dict[str, list[tuple[str, str]]] = {}
 
     def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
         try:
@@ -334,15 +375,28 @@ class _View:
                 self._count[cls] = 0
         return self._count[cls]
 
+    def note_seed_goal(self, names: set[str], goal: str) -> None:
+        """Remember that ``names`` are exactly the solutions E of the Prolog ``goal``:
+        :meth:`members` then joins that goal with the class instead of sending every
+        name."""
+        self._seed_goals[frozenset(names)] = goal
+
     def members(self, names: Iterable[str], cls: str) -> list[str]:
         """Those of ``names`` that are instances of ``cls`` (one query)."""
-
         names = sorted(set(names))
         if not names:
             return []
         if cls in self._inst:
             inst = set(self._inst[cls])
             return [n for n in names if n in inst]
+        seed_goal = self._seed_goals.get(frozenset(names)) if len(names) > 16 else None
+        if seed_goal is not None:
+            try:
+                found = {str(e) for e in self.collect(
+                    "E", f"{seed_goal}, type_of(E, {_atom(cls)})")}
+                return [n for n in names if n in found]
+            except Exception:  # noqa: BLE001 - ask with the names below
+                pass
         goal = f"member(E, [{', '.join(_atom(n) for n in names)}]), type_of(E, {_atom(cls)})"
         try:
             return sorted({str(e) for e in self.collect("E", goal)})
@@ -363,7 +417,6 @@ class _View:
     def first_not_existing(self, names: Sequence[str]) -> str | None:
         """The first of ``names`` that is no entity of the KB, or None (one query for all;
         the same answer as :meth:`exists` name by name)."""
-
         if self._all is not None:
             return next((n for n in names if n not in self._all), None)
         todo = [n for n in names if n not in self._types]
@@ -474,7 +527,31 @@ class _View:
         return self._loc
 
     def location_of(self, entity: str) -> list[tuple[str, str]]:
-        return self.locations().get(entity, [])
+        """[(relation, support)] of ``entity`` for on/in/held_by/at, as in
+        :meth:`locations` (asked for this entity alone unless prefetched)."""
+        if self._loc is not None:
+            return self._loc.get(entity, [])
+        if entity not in self._loc_of:
+            self.prefetch_locations([entity])
+        return self._loc_of[entity]
+
+    def prefetch_locations(self, entities: Sequence[str]) -> None:
+        """Fill :meth:`location_of` for every one of ``entities`` with one query per
+        relation (not every location of the map)."""
+        if self._loc is not None:
+            return
+        todo = [e for e in dict.fromkeys(entities) if e not in self._loc_of]
+        if not todo:
+            return
+        found: dict[str, list[tuple[str, str]]] = {e: [] for e in todo}
+        for pred in ("on", "in", "held_by", "at"):
+            try:
+                rows = self.rows_for(todo, f"{pred}(E, Y)", "E")
+            except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+                rows = []
+            for r in rows:
+                found[str(r["E"])].append((pred, str(r["Y"])))
+        self._loc_of.update(found)
 
     def with_property(self, key: str, value: str) -> set[str]:
         k = (key, value)
@@ -699,6 +776,7 @@ class _Grounder:
         for key, value in expr.properties.items():
             out = self.view.with_property(key, value)
             if out:
+                self.view.note_seed_goal(out, f"prop(E, {_atom(key)}, {_atom(value)})")
                 return set(out)
         if not self.use_qsr or not self.geometry:
             return None
@@ -762,8 +840,8 @@ class _Grounder:
                 if key in self.context:
                     ent = self.context[key]
                     return _Cands([ent], [f"'{word}' refers to {ent} (said before)"])
-            held = [e for e, locs in self.view.locations().items()
-                    if ("held_by", self.robot) in locs]
+            held = sorted({str(r["X"]) for r in self.view.ask("held_by", self.view.Var("X"),
+                                                               self.robot)})
             if word == "it" and len(held) == 1:
                 return _Cands(held, [f"'it' is {held[0]}, the object the robot holds"])
             return _Cands([], fail=f"I don't know what '{word}' refers to", status="unknown")
@@ -839,6 +917,8 @@ class _Grounder:
             cands.notes.append(f"none of the {len(cands.names)} is known to be {rel} {gtext}")
         if keep:
             dropped = [n for n in cands.names if n not in holds]
+            if len(dropped) <= 12:
+                self.view.prefetch_locations(dropped)
             for n in dropped[:12]:
                 cands.notes.append(f"{n}: dropped, not {rel} {gtext}"
                                    + (self._where(n) if len(dropped) <= 12 else ""))
@@ -850,6 +930,8 @@ class _Grounder:
             return
         kept: list[str] = []
         small = len(cands.names) <= 64
+        if small:
+            self.view.prefetch_locations(cands.names)
         for n in cands.names:
             if not small:  # a large class: only what is known to hold counts
                 continue
@@ -1398,9 +1480,10 @@ def ground(parse: ParseResult, kb: Any, geometry: Mapping[str, Any] | None = Non
         grounders.append(g)
     idx = _choose(outcomes)
     chosen = outcomes[idx]
-    if chosen.pending:  # only the chosen reading's question is ever asked
-        chosen.question = _question_for(grounders[idx], chosen, parse.readings[idx])
     result = _result_of(base, chosen, parse.readings[idx], idx)
+    if chosen.pending:  # only the chosen reading's question is ever asked
+        g, frames = grounders[idx], parse.readings[idx]
+        _defer_question(result, lambda: _question_for(g, chosen, frames))
     for j, out in enumerate(outcomes):
         if j != idx:
             if out.implausible:

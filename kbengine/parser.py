@@ -14,7 +14,10 @@ The pipeline:
    ``sg.slotted_screwdriver``, ``pl.bottle``, ``name.platform_a``, ``adj.color.yellow``;
    a word nobody knows becomes ``unk.WORD``;
 4. parse with the Earley parser of lark over ``kbengine/grammar.lark``, keeping every
-   reading (PP attachment: "bring the slotted screwdriver on the platform" has two);
+   reading (PP attachment: "bring the slotted screwdriver on the platform" has two); the
+   trees depend only on the kinds of the tags, so they are computed once per sequence of
+   kinds and reused, rebound to the tags, for every later utterance of the same shape
+   ("take the mug on table 3" / "take the box on table 5");
 5. build frames, resolve anaphora inside the utterance ("take the bottles and bring *them*
    ..." -> ``antecedent = (0, "Theme")``).
 
@@ -827,7 +830,7 @@ def _rebind(tree: Tree, starts: dict[int, int], ends: dict[int, int], real: list
                                   end_pos=p + len(tags[i])))
         else:
             children.append(c)
-    out = Tree(tree.data, children)
+    out = Tree(tree.data, tuple(children) if isinstance(tree.children, tuple) else children)
     meta = tree.meta
     if not getattr(meta, "empty", True):
         i, j = starts[meta.start_pos], ends[meta.end_pos]
