@@ -59,9 +59,6 @@ def _per_call() -> None:
                 ground(p, run.kb, run.geometry, speaker=None, use_qsr=use_qsr, learn=False)
                 times.append(time.perf_counter() - t0)
             print(f"  ground(), 25 known, use_qsr={use_qsr!s:<5}  median "
-                  f"{statistics.median(times) * 1e3:6.2f} ms  (without QSR every ambiguous "
-                  f"command builds its clarification question)" if not use_qsr else
-                  f"  ground(), 25 known, use_qsr={use_qsr!s:<5}  median "
                   f"{statistics.median(times) * 1e3:6.2f} ms")
         t0 = time.perf_counter()
         n = 500

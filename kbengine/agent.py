@@ -132,6 +132,7 @@ class Robot:
         affordances: bool = True,
         kb: KnowledgeBase | None = None,
         skip_knowledge: bool = False,
+        event_log: Path | None = None,
     ) -> None:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else seed
@@ -148,6 +149,8 @@ class Robot:
             self.affordances = AffordanceLibrary.default(seed=self.seed)
         self.geometry: dict[str, qsr.Region] = {}
         self.smap: Any = None
+        self.event_log = event_log
+        self._log: Any = None
         self.pending: _Pending | None = None
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
@@ -317,13 +320,25 @@ class Robot:
                                                       source="known", time=self.world.time))
         return self.smap
 
+    @staticmethod
+    def mapping_config() -> Any:
+        """phi_ISM's settings for this robot: discard what does not fit (a scenario has no
+        one to ask mid-step), and the robot's container classes (things are *in* them)."""
+        from kbengine.mapping import MappingConfig, Recovery
+
+        return MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES)
+
     def _map_events(self, events: Sequence[Any]) -> list[Any]:
         """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map."""
-        from kbengine.mapping import MappingConfig, Recovery, phi_ism
+        from kbengine.mapping import phi_ism
 
         sm = self._semantic_map()
-        config = MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES)
-        results = phi_ism(sm, list(events), config=config)
+        config = self.mapping_config()
+        if self.event_log is not None and self._log is None:
+            from kbengine.events import EventLog
+
+            self._log = EventLog(self.event_log)  # the session replays to the same map
+        results = phi_ism(sm, list(events), config=config, log=self._log)
         regions = sm.regions()
         for result in results:
             if result.committed and result.entity in regions:

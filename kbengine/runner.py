@@ -112,9 +112,15 @@ def run_scenario(
     narrate: Callable[[str], None] | None = None,
     use_qsr: bool = True,
 ) -> ScenarioReport:
-    """Play ``scenario`` from its initial state; write trace.jsonl and world.png into ``out``."""
+    """Play ``scenario`` from its initial state; write trace.jsonl, world.png and the
+    recorded perception events (events.jsonl, replayable with kbengine.mapping.replay)
+    into ``out``."""
     trace = io.StringIO()
-    robot = Robot(scenario, narrate=narrate, trace=trace, use_qsr=use_qsr)
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "events.jsonl").unlink(missing_ok=True)
+    robot = Robot(scenario, narrate=narrate, trace=trace, use_qsr=use_qsr,
+                  event_log=out / "events.jsonl" if out is not None else None)
     reports = []
     for step in scenario.steps:
         outcome = robot.do_step(step)
@@ -122,6 +128,8 @@ def run_scenario(
         if narrate:
             for u in reports[-1].unmet:
                 narrate(f"  EXPECTATION NOT MET: {u}")
+    if robot._log is not None:
+        robot._log.close()
     report = ScenarioReport(str(scenario.path or scenario.name), scenario.name, reports, trace.getvalue())
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)

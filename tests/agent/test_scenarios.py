@@ -67,3 +67,24 @@ def test_run_json_and_artifacts_and_same_seed_same_trace(tmp_path: Path) -> None
     a = (outs[0] / "spatial" / "trace.jsonl").read_text()
     b = (outs[1] / "spatial" / "trace.jsonl").read_text()
     assert a == b
+
+
+def test_a_recorded_session_replays_to_the_same_semantic_map(tmp_path: Path) -> None:
+    from kbengine.agent import Robot
+    from kbengine.events import read_events
+    from kbengine.mapping import replay
+
+    scenario = load_scenario(ROOT / "scenarios" / "mapping.toml")
+    report = run_scenario(scenario, out=tmp_path)
+    assert report.passed
+    events = read_events(tmp_path / "events.jsonl")
+    assert {e.source for e in events} >= {"speech+pointing", "recognition"}
+    fresh = Robot(scenario, affordances=False)
+    sm = fresh._semantic_map()
+    replay(sm, events, Robot.mapping_config())
+    played = Robot(scenario, affordances=False)
+    for step in scenario.steps:
+        played.do_step(step)
+    assert set(sm.regions()) == set(played._semantic_map().regions())
+    assert sorted(fresh.kb.ask_text("instance_of(X, C)"), key=str) == \
+        sorted(played.kb.ask_text("instance_of(X, C)"), key=str)
