@@ -307,11 +307,19 @@ class Robot:
 
     # ------------------------------------------------------------------ perception (Alg. 2, 3)
     def _semantic_map(self) -> Any:
-        """The semantic map SM = (R, M, P) over the robot's KB, made on first use."""
+        """The semantic map SM = (R, M, P) over the robot's KB, made on first use (thesis 4.2)."""
         if self.smap is None:
+            import tempfile
+
+            from kbengine.metric_map import load_map
             from kbengine.semantic_map import EntityGeometry, SemanticMap
 
-            self.smap = SemanticMap(self.kb)
+            # M: the world's occupancy grid, handed over as a ROS map_server map (the
+            # metric map a real robot would get from its SLAM), so P_s is the A-Grid's
+            with tempfile.TemporaryDirectory() as tmp:
+                yaml_path, _ = self.world.occupancy_grid().write_ros_map(tmp, "map")
+                metric = load_map(yaml_path)
+            self.smap = SemanticMap(self.kb, metric, approximation="agrid")
             for name, region in self.geometry.items():
                 if name == "robot":
                     continue

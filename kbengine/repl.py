@@ -35,7 +35,7 @@ COMMANDS = {
     ":plan": "the last plan",
     ":pnp": ":pnp [FILE] -- the last Petri Net Plan (places/transitions; FILE: write PNML)",
     ":explain": "why the last command was grounded as it was",
-    ":save": ":save DIR -- write world.png, PDDL, PNML, DOT and the trace into DIR",
+    ":save": ":save DIR -- write world.png, PDDL, PNML, DOT and the semantic map folder into DIR",
     ":load": ":load SCENARIO_OR_WORLD -- start again from a file",
     ":wait": ":wait SECONDS -- let simulated time pass",
     ":quit": "leave (Ctrl-D too)",
@@ -197,6 +197,9 @@ class Console_:
                 return True
             for path in robot.write_artifacts(Path(args[0])):
                 self.out.print(f"wrote {path}")
+            folder = Path(args[0]) / "semantic_map"
+            robot._semantic_map().save(folder)  # SM = (R, M, P) as one folder
+            self.out.print(f"wrote {folder}/")
         elif name == ":load":
             self.load(args[0] if args else None)
         elif name == ":wait":

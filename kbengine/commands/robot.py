@@ -80,7 +80,7 @@ def register(sub) -> None:
     p = sub.add_parser("run", help="play scenario files and check their expectations")
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="scenario TOML files")
     p.add_argument("--json", action="store_true", help="print one JSON document on stdout")
-    p.add_argument("--out", help="write trace.jsonl and world.png (several scenarios: DIR/NAME/)")
+    p.add_argument("--out", help="write trace.jsonl, world.png and events.jsonl (several scenarios: DIR/NAME/)")
     p.add_argument("-q", "--quiet", action="store_true", help="no narration on stderr")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("repl", help="the interactive console")
