@@ -43,19 +43,8 @@ EXPECT_KEYS = ("status", "says", "grounded", "plan", "kb", "kb_not", "world", "w
 #: The values of ``expect.status``.
 STEP_STATUSES = ("done", "failed", "asked", "learned", "rejected", "not_understood")
 
-TOP_KEYS = ("name", "seed", "world", "knowledge", "steps", "description")
-WORLD_KEYS = ("size", "walls", "entities", "people", "robot", "sensors", "resolution")
 KNOWLEDGE_KEYS = ("classes", "known", "facts", "words")
-SENSOR_KEYS = (
-    "detection_rate",
-    "false_alarm_rate",
-    "size_error",
-    "pointing_error",
-    "word_error_rate",
-    "camera_range",
-    "camera_fov",
-)
-ENTITY_RELATION_KEYS = ("on", "in", "held_by")
+TOP_KEYS = ("name", "seed", "world", "knowledge", "steps", "description")
 
 
 @dataclass(frozen=True)
@@ -198,117 +187,41 @@ class _Checker:
                 self.problem(path + (key,), "unknown key", "one of " + ", ".join(sorted(allowed)))
 
 
+def _path_of(fld: str) -> tuple[Any, ...]:
+    """``"world.entities[2].center"`` -> ``("world", "entities", 2, "center")``."""
+    out: list[Any] = []
+    for part in fld.split("."):
+        m = re.fullmatch(r"([^\[]+)((?:\[\d+\])*)", part)
+        if not m:
+            out.append(part)
+            continue
+        out.append(m.group(1))
+        out.extend(int(i) for i in re.findall(r"\[(\d+)\]", m.group(2)))
+    return tuple(out)
+
+
 def _check_world(c: _Checker, world: Any) -> set[str]:
-    names: set[str] = set()
+    """The ``[world]`` table is sim2d's to validate (:func:`sim2d.worldfile.parse_world`,
+    the same code that builds the world); its problems get this file's line numbers.
+    Returns the names of the world's things (entities, named walls, people)."""
+    from sim2d import WorldFileError
+    from sim2d.worldfile import parse_world
+
     if not isinstance(world, dict):
         c.problem(("world",), "missing or not a table", "a [world] table")
-        return names
-    c.unknown_keys(world, WORLD_KEYS, ("world",))
-    if "size" not in world:
-        c.problem(("world",), "size is missing", "size = [width, height] in metres")
-    elif c.point(world["size"], ("world", "size")) and min(world["size"]) <= 0:
-        c.problem(("world", "size"), "a size must be positive", "width and height > 0")
-    for i, wall in enumerate(world.get("walls", [])):
-        path = ("world", "walls", i)
-        if not isinstance(wall, dict):
-            c.problem(path, "not a table", "[[world.walls]] with points")
-            continue
-        c.unknown_keys(wall, ("points", "name", "thickness"), path)
-        pts = wall.get("points")
-        if not isinstance(pts, list) or len(pts) < 2:
-            c.problem(path + ("points",), "missing or fewer than two points", "a polyline [[x, y], ...]")
-        else:
-            for p in pts:
-                c.point(p, path + ("points",))
-        if "name" in wall and c.name(wall["name"], path + ("name",)):
-            _add_name(c, names, wall["name"], path + ("name",))
-        if "thickness" in wall:
-            c.number(wall["thickness"], path + ("thickness",), low=0.001)
-    entities = world.get("entities", [])
-    for i, ent in enumerate(entities):
-        path = ("world", "entities", i)
-        if not isinstance(ent, dict):
-            c.problem(path, "not a table", "[[world.entities]]")
-            continue
-        if "name" not in ent:
-            c.problem(path, "name is missing", "a unique name")
-        elif c.name(ent["name"], path + ("name",)):
-            _add_name(c, names, ent["name"], path + ("name",))
-        if "class" not in ent:
-            c.problem(path, "class is missing", "a class name such as platform")
-        else:
-            c.name(ent["class"], path + ("class",))
-        placements = [k for k in ("center", "polygon", *ENTITY_RELATION_KEYS) if k in ent]
-        if not placements:
-            c.problem(path, "no placement", "one of center, polygon, on, in, held_by")
-        if "center" in ent:
-            c.point(ent["center"], path + ("center",))
-        if "size" in ent and c.point(ent["size"], path + ("size",)) and min(ent["size"]) <= 0:
-            c.problem(path + ("size",), "a size must be positive", "[width, depth] > 0")
-        if "heading" in ent:
-            c.number(ent["heading"], path + ("heading",))
-        if "polygon" in ent:
-            poly = ent["polygon"]
-            if not isinstance(poly, list) or len(poly) < 3:
-                c.problem(path + ("polygon",), "fewer than three points", "[[x, y], ...] with 3+ points")
-            else:
-                for p in poly:
-                    c.point(p, path + ("polygon",))
-        relations = [k for k in ENTITY_RELATION_KEYS if k in ent]
-        if len(relations) > 1:
-            c.problem(path + (relations[1],), "more than one of on/in/held_by", "at most one")
-    people = world.get("people", [])
-    for i, person in enumerate(people):
-        path = ("world", "people", i)
-        if not isinstance(person, dict):
-            c.problem(path, "not a table", "[[world.people]]")
-            continue
-        c.unknown_keys(person, ("name", "pose", "attention", "class"), path)
-        if "name" not in person:
-            c.problem(path, "name is missing", "a unique name")
-        elif c.name(person["name"], path + ("name",)):
-            _add_name(c, names, person["name"], path + ("name",))
-        if "pose" not in person:
-            c.problem(path, "pose is missing", "pose = [x, y, heading]")
-        else:
-            c.point(person["pose"], path + ("pose",), 3)
-        if "attention" in person and not isinstance(person["attention"], bool):
-            c.problem(path + ("attention",), f"{person['attention']!r} is not a boolean", "true or false")
-    robot = world.get("robot")
-    if robot is not None:
-        if not isinstance(robot, dict):
-            c.problem(("world", "robot"), "not a table", "[world.robot] with pose")
-        else:
-            c.unknown_keys(robot, ("pose", "radius"), ("world", "robot"))
-            if "pose" in robot:
-                c.point(robot["pose"], ("world", "robot", "pose"), 3)
-    sensors = world.get("sensors")
-    if sensors is not None:
-        if not isinstance(sensors, dict):
-            c.problem(("world", "sensors"), "not a table", "[world.sensors]")
-        else:
-            c.unknown_keys(sensors, SENSOR_KEYS, ("world", "sensors"))
-            for key in ("detection_rate", "false_alarm_rate", "word_error_rate"):
-                if key in sensors:
-                    c.number(sensors[key], ("world", "sensors", key), low=0.0, high=1.0)
-            for key in ("size_error", "pointing_error", "camera_range", "camera_fov"):
-                if key in sensors:
-                    c.number(sensors[key], ("world", "sensors", key), low=0.0)
-    # relations must name existing things
-    for i, ent in enumerate(entities):
-        if not isinstance(ent, dict):
-            continue
-        for key in ENTITY_RELATION_KEYS:
-            if key in ent and ent[key] not in names:
-                c.problem(("world", "entities", i, key), f"{ent[key]!r} is not in the world",
-                          "the name of an entity or person")
+        return set()
+    try:
+        parse_world(world)
+    except WorldFileError as exc:
+        for problem in exc.problems:
+            c.problem(_path_of(problem.field), problem.message,
+                      problem.expected or "see the scenario format")
+    names: set[str] = set()
+    for key in ("entities", "walls", "people"):
+        for item in world.get(key, []) or []:
+            if isinstance(item, dict) and isinstance(item.get("name"), str):
+                names.add(item["name"])
     return names
-
-
-def _add_name(c: _Checker, names: set[str], name: str, path: tuple[Any, ...]) -> None:
-    if name in names:
-        c.problem(path, f"{name!r} is used twice", "unique names")
-    names.add(name)
 
 
 def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:

@@ -95,10 +95,10 @@ def test_invalid_toml_reports_its_line() -> None:
 
 
 def test_unknown_keys_are_named_but_entity_keys_are_properties() -> None:
-    text = MINIMAL.replace('pose = [3.0, 1.0, 180]', 'pose = [3.0, 1.0, 180]\nmood = "happy"')
+    text = MINIMAL.replace("[[world.people]]", "[world.robot]\npose = [2.0, 2.0, 0]\nspeed = 3\n\n[[world.people]]")
     (problem,) = problems_of(text)
-    line = text.splitlines().index('mood = "happy"') + 1
-    assert problem.startswith(f"bad.toml:{line}: world.people[0].mood: unknown key")
+    line = text.splitlines().index("speed = 3") + 1
+    assert problem.startswith(f"bad.toml:{line}: world.robot.speed: unknown key")
     # on an entity any further key is a property (spec: color = "yellow")
     scenario = loads_scenario(MINIMAL.replace('size = [1.0, 0.5]', 'size = [1.0, 0.5]\ncolor = "red"'))
     assert scenario.world["entities"][0]["color"] == "red"

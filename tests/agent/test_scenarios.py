@@ -35,7 +35,8 @@ def test_malformed_scenario_exits_2_naming_line_and_field_and_runs_nothing(tmp_p
     assert "Traceback" not in result.stderr
     lines = result.stderr.strip().splitlines()
     assert "scenarios/bad/malformed.toml:7: world.size:" in lines[0]
-    assert any(":17: world.entities[1].on: 'sideboard' is not in the world" in line for line in lines)
+    assert any(":17: world.entities[1].on: unknown entity 'sideboard'" in line for line in lines)
+    assert any(":20: world.robot.pose: invalid pose 'by the door'" in line for line in lines)
     assert any("steps[0].expect.status" in line for line in lines)
     assert not (tmp_path / "out").exists()  # never half-run
 
