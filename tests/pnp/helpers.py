@@ -58,3 +58,15 @@ def run(net: PetriNetPlan, script: Script | None = None, conditions=None, max_st
     cond = conditions if callable(conditions) else (conditions or {}).get
     ex = Executor(net, script.factory(), lambda a: bool(cond(a)), **kw)
     return ex.run(max_steps), script, ex
+
+
+def hand_net(places, transitions, arcs) -> PetriNetPlan:
+    """A hand-written net: ``places`` (id, label, tokens), ``transitions`` (id, label), arcs."""
+    net = PetriNetPlan("hand")
+    for pid, label, tokens in places:
+        net.add_place(pid, label, tokens=tokens)
+    for tid, label in transitions:
+        net.add_transition(tid, label)
+    for arc in arcs:
+        net.add_arc(*arc)
+    return net

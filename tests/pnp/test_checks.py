@@ -3,19 +3,9 @@
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.pnp import PetriNetPlan, Rule, check, compile_plan, default_rules
+from planner.pnp import Rule, check, compile_plan, default_rules
 from planner.pnp.rules import FINALS
-
-
-def _net(places, transitions, arcs) -> PetriNetPlan:
-    net = PetriNetPlan("hand")
-    for pid, label, tokens in places:
-        net.add_place(pid, label, tokens=tokens)
-    for tid, label in transitions:
-        net.add_transition(tid, label)
-    for arc in arcs:
-        net.add_arc(*arc)
-    return net
+from tests.pnp.helpers import hand_net
 
 
 def test_a_compiled_plan_passes_every_check() -> None:
@@ -26,7 +16,7 @@ def test_a_compiled_plan_passes_every_check() -> None:
 
 
 def test_a_net_that_puts_two_tokens_in_a_place_is_not_safe() -> None:
-    net = _net([("i", "init", 1), ("p", "", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("p", "", 0), ("g", "goal", 0)],
                [("t", ""), ("u", "")],
                [("i", "t"), ("t", "p", 2), ("p", "u", 2), ("u", "g")])
     report = check(net)
@@ -35,14 +25,14 @@ def test_a_net_that_puts_two_tokens_in_a_place_is_not_safe() -> None:
 
 
 def test_unbounded_net_terminates_and_is_not_safe() -> None:
-    net = _net([("i", "init", 1), ("p", "", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("p", "", 0), ("g", "goal", 0)],
                [("t", ""), ("u", "")],
                [("i", "t"), ("t", "i"), ("t", "p"), ("i", "u"), ("u", "g")])
     assert not check(net).safe
 
 
 def test_goal_unreachable_and_dead_transitions_are_reported() -> None:
-    net = _net([("i", "init", 1), ("a", "a.exec", 0), ("x", "", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("a", "a.exec", 0), ("x", "", 0), ("g", "goal", 0)],
                [("s", "a.start"), ("e", "a.end"), ("never", "b.start")],
                [("i", "s"), ("s", "a"), ("a", "e"), ("e", "x"), ("x", "never"), ("g", "never")])
     report = check(net)
@@ -52,7 +42,7 @@ def test_goal_unreachable_and_dead_transitions_are_reported() -> None:
 
 
 def test_a_trap_that_cannot_reach_the_goal_is_reported() -> None:
-    net = _net([("i", "init", 1), ("trap", "", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("trap", "", 0), ("g", "goal", 0)],
                [("ok", "[c]"), ("bad", "[not c]"), ("loop", "")],
                [("i", "ok"), ("ok", "g"), ("i", "bad"), ("bad", "trap"), ("trap", "loop"),
                 ("loop", "trap")])
@@ -87,7 +77,7 @@ def test_execution_place_not_traced_to_a_plan_step_is_reported() -> None:
 
 
 def test_unknown_words_and_missing_start_are_reported() -> None:
-    net = _net([("i", "init", 1), ("a", "a.exec", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("a", "a.exec", 0), ("g", "goal", 0)],
                [("e", "a.finish")], [("i", "e"), ("e", "a")])
     problems = check(net).problems
     assert any("unknown words" in p for p in problems)

@@ -5,24 +5,12 @@ import io
 from planner.pnp import (
     ExecutionStatus,
     Executor,
-    PetriNetPlan,
     compile_plan,
     default_rules,
     read_trace,
     replay,
 )
-from tests.pnp.helpers import Script, run
-
-
-def _net(places, transitions, arcs) -> PetriNetPlan:
-    net = PetriNetPlan("hand")
-    for pid, label, tokens in places:
-        net.add_place(pid, label, tokens=tokens)
-    for tid, label in transitions:
-        net.add_transition(tid, label)
-    for arc in arcs:
-        net.add_arc(*arc)
-    return net
+from tests.pnp.helpers import Script, hand_net, run
 
 
 def test_linear_plan_runs_each_action_to_success_in_order() -> None:
@@ -75,7 +63,7 @@ def test_interrupt_preempts_a_normal_end_when_both_are_enabled() -> None:
 
 
 def test_ties_go_to_the_first_transition_in_net_order() -> None:
-    net = _net([("i", "init", 1), ("g1", "goal(1)", 0), ("g2", "goal(2)", 0)],
+    net = hand_net([("i", "init", 1), ("g1", "goal(1)", 0), ("g2", "goal(2)", 0)],
                [("t_second", "[c]"), ("t_first", "[c]")],
                [("i", "t_second"), ("t_second", "g1"), ("i", "t_first"), ("t_first", "g2")])
     result, _, ex = run(net, conditions={"c": True})
@@ -83,7 +71,7 @@ def test_ties_go_to_the_first_transition_in_net_order() -> None:
 
 
 def test_several_goal_and_fail_places() -> None:
-    net = _net([("i", "init", 1), ("g1", "goal(1)", 0), ("g2", "goal(2)", 0), ("f", "fail(3)", 0)],
+    net = hand_net([("i", "init", 1), ("g1", "goal(1)", 0), ("g2", "goal(2)", 0), ("f", "fail(3)", 0)],
                [("a", "[x]"), ("b", "[y]"), ("c", "[z]")],
                [("i", "a"), ("a", "g1"), ("i", "b"), ("b", "g2"), ("i", "c"), ("c", "f")])
     assert run(net, conditions={"y": True})[2].marking == {"g2": 1}
@@ -92,7 +80,7 @@ def test_several_goal_and_fail_places() -> None:
 
 
 def test_guarded_end_fires_when_the_guard_holds_and_stops_the_action() -> None:
-    net = _net([("i", "init", 1), ("e", "goto(a).exec", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("e", "goto(a).exec", 0), ("g", "goal", 0)],
                [("s", "goto(a).start"), ("t", "goto(a).end [near(robot,a)]")],
                [("i", "s"), ("s", "e"), ("e", "t"), ("t", "g")])
     holder = []
@@ -105,7 +93,7 @@ def test_guarded_end_fires_when_the_guard_holds_and_stops_the_action() -> None:
 
 
 def test_own_condition_is_asked_of_the_running_action() -> None:
-    net = _net([("i", "init", 1), ("e", "look.exec", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("e", "look.exec", 0), ("g", "goal", 0)],
                [("s", "look.start"), ("t", "look.end [look.seen_it]")],
                [("i", "s"), ("s", "e"), ("e", "t"), ("t", "g")])
 
@@ -153,7 +141,7 @@ def test_step_limit_gives_timeout() -> None:
 
 
 def test_stuck_when_nothing_can_ever_fire() -> None:
-    net = _net([("i", "init", 1), ("e", "a.exec", 0), ("x", "", 0), ("g", "goal", 0)],
+    net = hand_net([("i", "init", 1), ("e", "a.exec", 0), ("x", "", 0), ("g", "goal", 0)],
                [("s", "a.start"), ("e1", "a.end"), ("j", "")],
                [("i", "s"), ("s", "e"), ("e", "e1"), ("e1", "x"), ("x", "j"), ("g", "j")])
     result, _, _ = run(net)
@@ -161,7 +149,7 @@ def test_stuck_when_nothing_can_ever_fire() -> None:
 
 
 def test_waiting_on_a_guard_is_not_stuck() -> None:
-    net = _net([("i", "init", 1), ("g", "goal", 0)], [("t", "[door_open]")],
+    net = hand_net([("i", "init", 1), ("g", "goal", 0)], [("t", "[door_open]")],
                [("i", "t"), ("t", "g")])
     assert run(net, max_steps=20)[0].status is ExecutionStatus.TIMEOUT
 
@@ -213,7 +201,7 @@ def test_precondition_mismatch_stops_before_the_start_with_a_named_failure() -> 
     assert "start pick(x,a)" not in script.log
 
 
-def test_effect_mismatch_fails_and_the_agent_resumes_with_a_replanned_net() -> None:
+def test_effect_mismatch_fails_and_the_agent_resumes_with_a_replannedhand_net() -> None:
     script = Script()
     holder = {"checked": 0}
 
