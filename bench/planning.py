@@ -1,5 +1,14 @@
-"""Benchmark: plan time against problem size for fetch-and-carry tasks (thesis 6.2.2).
+"""Benchmark: plan latency on the bundled worlds, and plan time against problem size
+(thesis 6.2.2).
 
+First, "bundled": the plan calls the robot makes while it plays the bundled scenarios
+(``--scenarios``; recorded from ``planner.solve`` during an in-process ``sandy run``) are
+replayed ``--repeats`` times each; the floor of each is Fast Downward's ``downward`` search
+binary alone on the same PDDL (translated once beforehand, then only the binary started on
+it), measured in the same run. Printed: each call's p50 and its ratio to the floor, and the
+median over the calls (targets of issue 19: at most 50 ms, at most 3x the binary alone).
+
+Then the size sweep:
 For n = 10 ... 200 places and as many portable objects (plus n/10 boxes and a person), the
 robot must bring one object whose place is known and one it must search for (three
 candidate places) to the person, and move a third object to another place. Each engine
@@ -12,18 +21,32 @@ growth with the number of objects.
 
     .venv/bin/python bench/planning.py                      # default sizes, ~2-3 minutes
     .venv/bin/python bench/planning.py --sizes 10,20 --repeats 5 --engines pyperplan
+    .venv/bin/python bench/planning.py --sizes ''           # only the bundled worlds
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import copy
+import io
 import random
 import statistics
 import sys
+import tempfile
 import time
+from importlib.metadata import entry_points
+from pathlib import Path
 
-import planner
-from planner import PlanStatus, Snapshot
+# the repository first: bench/qsr.py must not shadow the qsr package the CLI imports
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import planner  # noqa: E402
+from planner import PlanStatus, Snapshot, downward  # noqa: E402
+from planner.pddl_io import write_task  # noqa: E402
+from planner.process import run_forked, run_process  # noqa: E402
+
+BUNDLED = ("scenarios/sandy.toml", "scenarios/sandy_return.toml", "scenarios/home.toml")
 
 DEFAULT_SIZES = (10, 25, 50, 100, 200)
 DEFAULT_ENGINES = ("fast-downward", "pyperplan")
@@ -55,6 +78,75 @@ def fetch_and_carry(size: int, seed: int) -> tuple[Snapshot, list[tuple[str, ...
     return Snapshot(types, objects, facts), goals
 
 
+def recorded_plan_calls(scenarios: list[str]) -> list[tuple[Snapshot, list[tuple[str, ...]]]]:
+    """The (snapshot, goals) of every ``planner.solve`` call while ``sandy run`` plays
+    ``scenarios`` in this process (its output discarded)."""
+    sandy = entry_points(group="console_scripts")["sandy"].load()
+    calls: list[tuple[Snapshot, list[tuple[str, ...]]]] = []
+    real = planner.solve
+
+    def recording(snapshot: Snapshot, goals: list[tuple[str, ...]], **options: object) -> object:
+        calls.append((copy.deepcopy(snapshot), list(goals)))
+        return real(snapshot, goals, **options)  # type: ignore[arg-type]
+
+    planner.solve = recording  # type: ignore[assignment]
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            with contextlib.suppress(SystemExit):
+                sandy(["run", *scenarios])
+    finally:
+        planner.solve = real
+    return calls
+
+
+def search_binary_alone(snapshot: Snapshot, goals: list[tuple[str, ...]], repeats: int) -> float:
+    """p50 wall time of the ``downward`` binary alone on the PDDL ``solve`` writes."""
+    folder_root = downward.root()
+    assert folder_root is not None
+    with tempfile.TemporaryDirectory(prefix="sandy-bench-") as name:
+        folder = Path(name)
+        task = planner.build_task(snapshot, goals, prune=True)
+        domain, problem = write_task(task, folder)
+        sas = folder / "output.sas"
+        translated = run_forked(
+            lambda: downward._translate(folder_root, domain, problem, sas), 60)
+        assert translated.returncode == 0, translated.stdout
+        command = [str(folder_root / "builds" / "release" / "bin" / "downward"),
+                   *downward.search_options("fast-downward"),
+                   "--internal-plan-file", str(folder / "plan.txt")]
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            run_process(command, 60, cwd=folder, stdin=sas)
+            times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def bench_bundled(scenarios: list[str], repeats: int) -> None:
+    """Replay the bundled worlds' plan calls; each p50 against the binary alone."""
+    calls = recorded_plan_calls(scenarios)
+    print(f"bundled worlds ({', '.join(scenarios)}): {len(calls)} plan calls, "
+          f"{repeats} repeats each")
+    print(f"{'call':>4} {'objects':>7} {'steps':>5} {'plan p50 ms':>11} "
+          f"{'downward alone ms':>17} {'ratio':>6}")
+    plan_p50s, ratios = [], []
+    for number, (snapshot, goals) in enumerate(calls, start=1):
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            result = planner.solve(snapshot, goals, timeout=20.0)
+            times.append(time.perf_counter() - start)
+        p50 = statistics.median(times)
+        floor = search_binary_alone(snapshot, goals, repeats)
+        plan_p50s.append(p50)
+        ratios.append(p50 / floor)
+        print(f"{number:>4} {len(snapshot.objects):>7} {len(result.actions):>5} "
+              f"{p50 * 1e3:11.1f} {floor * 1e3:17.1f} {p50 / floor:5.2f}x", flush=True)
+    if calls:
+        print(f"median plan call {statistics.median(plan_p50s) * 1e3:.1f} ms (target <= 50 ms), "
+              f"{statistics.median(ratios):.2f}x the downward binary alone (target <= 3x)")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print one row per size and engine."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -64,6 +156,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--timeout", type=float, default=30.0, help="seconds per solve")
     parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--scenarios", default=",".join(BUNDLED),
+                        help="comma-separated scenario files whose plan calls are replayed "
+                             "('' for none)")
+    parser.add_argument("--bundled-repeats", type=int, default=15)
     parser.add_argument("--raw-max", type=int, default=50,
                         help="also time the planners on the whole, unpruned problem up to "
                              "this many places (0: never)")
@@ -74,10 +170,15 @@ def main(argv: list[str] | None = None) -> int:
         sizes = []
     engines = [e.strip() for e in args.engines.split(",") if e.strip()]
     unknown = [e for e in engines if e not in planner.ENGINES]
-    if unknown or not sizes or min(sizes) < 3 or args.repeats < 1:
+    if unknown or (sizes and min(sizes) < 3) or args.repeats < 1:
         print(f"bad arguments: engines must be among {', '.join(planner.ENGINES)}, "
               "sizes integers >= 3, repeats positive", file=sys.stderr)
         return 2
+    scenarios = [name.strip() for name in args.scenarios.split(",") if name.strip()]
+    if scenarios and "fast-downward" in planner.available_engines():
+        bench_bundled(scenarios, args.bundled_repeats)
+    if not sizes:
+        return 0
     print(f"seed {args.seed}, repeats {args.repeats}, timeout {args.timeout:g} s, "
           f"available engines: {', '.join(planner.available_engines())}")
     warm, goals = fetch_and_carry(5, args.seed)

@@ -21,7 +21,7 @@ from planner.errors import (
 )
 from planner.goals import goals_for
 from planner.notation import format_action, format_fact, parse_action, parse_fact
-from planner.pddl_io import pddl_texts, read_pddl, read_plan, write_pddl
+from planner.pddl_io import parse_plan, pddl_texts, read_pddl, read_plan, write_pddl
 from planner.snapshot import PLANNER_ROOTS, ROOT_TYPES, Snapshot
 from planner.solve import (
     DEFAULT_ENGINE,
@@ -31,10 +31,12 @@ from planner.solve import (
     PlanStatus,
     available_engines,
     check_actions,
+    pddl_steps,
     plan_from_actions,
     solve,
     validate_plan,
 )
+from planner.validate import validate_steps
 
 __all__ = [
     "ACTIONS",
@@ -64,11 +66,14 @@ __all__ = [
     "goals_for",
     "parse_action",
     "parse_fact",
+    "parse_plan",
+    "pddl_steps",
     "pddl_texts",
     "plan_from_actions",
     "read_pddl",
     "read_plan",
     "solve",
     "validate_plan",
+    "validate_steps",
     "write_pddl",
 ]

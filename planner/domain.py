@@ -174,7 +174,7 @@ ACTIONS: dict[str, ActionSpec] = {
 
 @dataclass
 class PlanningTask:
-    """A snapshot and goals compiled into a unified-planning problem (thesis 6.2.2).
+    """A snapshot and goals compiled into a planning task (thesis 6.2.2).
 
     ``objects`` are the objects in the problem (all of the snapshot's unless pruned; the
     others are in ``left_out``), ``initial_facts`` its initial state (with ``hand_empty``
@@ -182,11 +182,14 @@ class PlanningTask:
     ``ignored_facts`` are snapshot facts outside the domain vocabulary, ``unsupported_goals``
     goal facts the domain cannot express, ``hints`` observations that explain a failure
     (no robot position, nothing known about where an object is).
+
+    The task is plain data: planning, plan reading and validation need no unified-planning
+    (a second to import). :attr:`problem`, the same task as a unified-planning ``Problem``,
+    is built on first use.
     """
 
     snapshot: Snapshot
     goals: tuple[tuple[str, ...], ...]
-    problem: Problem
     ignored_facts: tuple[tuple[str, ...], ...] = ()
     unsupported_goals: tuple[tuple[str, ...], ...] = ()
     hints: tuple[str, ...] = ()
@@ -195,7 +198,7 @@ class PlanningTask:
     left_out: tuple[str, ...] = ()
     pddl_types: dict[str, str] = field(default_factory=dict)
     pddl_objects: dict[str, str] = field(default_factory=dict)
-    _objects: dict[str, Any] = field(default_factory=dict, repr=False)
+    _up: tuple[Any, dict[str, Any]] | None = field(default=None, repr=False)
 
     @property
     def supported_goals(self) -> tuple[tuple[str, ...], ...]:
@@ -204,6 +207,13 @@ class PlanningTask:
 
     def __post_init__(self) -> None:
         self._by_pddl_name = {written: name for name, written in self.pddl_objects.items()}
+
+    @property
+    def problem(self) -> Problem:
+        """The task as a unified-planning ``Problem`` (built, and UP imported, on first use)."""
+        if self._up is None:
+            self._up = _up_problem(self)
+        return self._up[0]
 
     def object_named(self, pddl_name: str) -> str:
         """The snapshot name of the object written as ``pddl_name`` in the PDDL files.
@@ -216,21 +226,35 @@ class PlanningTask:
         """A UP ``ActionInstance`` of PDDL operator ``action`` on snapshot objects ``args``."""
         from unified_planning.plans import ActionInstance
 
-        return ActionInstance(
-            self.problem.action(action), tuple(self._objects[arg] for arg in args)
-        )
+        problem = self.problem
+        assert self._up is not None
+        return ActionInstance(problem.action(action), tuple(self._up[1][arg] for arg in args))
+
+    def up_plan(self, steps: Sequence[tuple[str, Sequence[str]]]) -> SequentialPlan:
+        """PDDL-level steps (``("goto", ("start", "a"))``) as a UP ``SequentialPlan``."""
+        from unified_planning.plans import SequentialPlan
+
+        return SequentialPlan([self.action_instance(name, args) for name, args in steps],
+                              self.problem.environment)
+
+    def shown_actions(
+        self, steps: Sequence[tuple[str, Sequence[str]]]
+    ) -> list[tuple[str, tuple[str, ...]]]:
+        """PDDL-level steps in the contract form ``[("goto", ("platform_a",)), ...]``."""
+        shown: list[tuple[str, tuple[str, ...]]] = []
+        for name, args in steps:
+            spec = ACTIONS[name]
+            bound = dict(zip((parameter for parameter, _ in spec.parameters), args))
+            shown.append((spec.plan_name, tuple(bound[n] for n in spec.plan_parameters)))
+        return shown
 
     def to_actions(self, plan: SequentialPlan) -> list[tuple[str, tuple[str, ...]]]:
-        """The plan in the contract form ``[("goto", ("platform_a",)), ...]``."""
-        steps: list[tuple[str, tuple[str, ...]]] = []
-        for instance in plan.actions:
-            spec = ACTIONS[instance.action.name]
-            bound = {
-                name: str(arg.object().name)
-                for (name, _), arg in zip(spec.parameters, instance.actual_parameters)
-            }
-            steps.append((spec.plan_name, tuple(bound[name] for name in spec.plan_parameters)))
-        return steps
+        """A UP plan in the contract form ``[("goto", ("platform_a",)), ...]``."""
+        return self.shown_actions([
+            (instance.action.name,
+             tuple(str(arg.object().name) for arg in instance.actual_parameters))
+            for instance in plan.actions
+        ])
 
 
 def normalise_goals(goals: Sequence[tuple[str, ...] | str]) -> tuple[tuple[str, ...], ...]:
@@ -412,16 +436,6 @@ def build_task(
     :class:`planner.SnapshotError` or :class:`planner.GoalError` for bad input. Goal facts
     of predicates outside the domain are kept in ``unsupported_goals``.
     """
-    from unified_planning.shortcuts import (
-        BoolType,
-        Fluent,
-        InstantaneousAction,
-        Object,
-        Problem,
-        UserType,
-        get_environment,
-    )
-
     snapshot.check()
     goal_facts = normalise_goals(goals)
     supported = [g for g in goal_facts if g[0] in PREDICATES]
@@ -437,6 +451,34 @@ def build_task(
         left_out = tuple(sorted(set(snapshot.objects) - keep))
         facts = [fact for fact in facts if all(arg in keep for arg in fact[1:])]
 
+    return PlanningTask(
+        initial_facts=tuple(facts),
+        pddl_types=_pddl_names([THING, *PLANNER_ROOTS, *sorted(snapshot.types)]),
+        pddl_objects=_pddl_names(sorted(in_problem), PDDL_KEYWORDS | set(PREDICATES)),
+        objects=in_problem,
+        left_out=left_out,
+        snapshot=snapshot,
+        goals=goal_facts,
+        ignored_facts=tuple(ignored),
+        unsupported_goals=unsupported,
+        hints=tuple(_hints(snapshot, facts, supported)),
+    )
+
+
+
+def _up_problem(task: PlanningTask) -> tuple[Any, dict[str, Any]]:
+    """``task`` as a unified-planning ``Problem``, and its UP objects by snapshot name."""
+    from unified_planning.shortcuts import (
+        BoolType,
+        Fluent,
+        InstantaneousAction,
+        Object,
+        Problem,
+        UserType,
+        get_environment,
+    )
+
+    snapshot = task.snapshot
     environment = get_environment()
     environment.credits_stream = None
     with names_may_repeat(environment):
@@ -477,29 +519,15 @@ def build_task(
             problem.add_action(action)
 
         objects = {}
-        for name, cls in sorted(in_problem.items(), key=lambda item: (item[1], item[0])):
+        for name, cls in sorted(task.objects.items(), key=lambda item: (item[1], item[0])):
             objects[name] = Object(name, user_type(cls))
             problem.add_object(objects[name])
 
     def ground(fact: tuple[str, ...]) -> Any:
         return fluents[fact[0]](*(objects[arg] for arg in fact[1:]))
 
-    for fact in facts:
+    for fact in task.initial_facts:
         problem.set_initial_value(ground(fact), True)
-    for goal in supported:
+    for goal in task.supported_goals:
         problem.add_goal(ground(goal))
-    return PlanningTask(
-        initial_facts=tuple(facts),
-        pddl_types=_pddl_names([THING, *PLANNER_ROOTS, *sorted(snapshot.types)]),
-        pddl_objects=_pddl_names(sorted(in_problem), PDDL_KEYWORDS | set(PREDICATES)),
-        objects=in_problem,
-        left_out=left_out,
-        snapshot=snapshot,
-        goals=goal_facts,
-        problem=problem,
-        ignored_facts=tuple(ignored),
-        unsupported_goals=unsupported,
-        hints=tuple(_hints(snapshot, facts, supported)),
-        _objects=objects,
-    )
-
+    return problem, objects

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from planner.domain import ACTIONS, DOMAIN_NAME, PREDICATES, PlanningTask, build_task
 from planner.errors import GoalError, PlanningError
@@ -37,6 +37,7 @@ __all__ = [
     "pddl_texts",
     "problem_text",
     "read_pddl",
+    "parse_plan",
     "read_plan",
     "write_pddl",
 ]
@@ -185,15 +186,14 @@ def read_pddl(domain: Path | str, problem: Path | str) -> Problem:
         return PDDLReader(environment).parse_problem(str(domain), str(problem))
 
 
-def read_plan(text: str, task: PlanningTask) -> SequentialPlan:
+def parse_plan(text: str, task: PlanningTask) -> list[tuple[str, tuple[str, ...]]]:
     """A plan as planners write it (``(goto start platform_a)`` per line, ``;`` comments) as
-    a UP ``SequentialPlan`` over ``task``'s problem, names mapped back to the snapshot's.
+    PDDL-level steps ``("goto", ("start", "platform_a"))``, names mapped back to the
+    snapshot's (no unified-planning needed).
 
     Raises :class:`planner.PlanningError` for a step that is not an action of the task.
     """
-    from unified_planning.plans import SequentialPlan
-
-    steps: list[Any] = []
+    steps: list[tuple[str, tuple[str, ...]]] = []
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split(";", 1)[0].strip()
         if not line:
@@ -205,10 +205,17 @@ def read_plan(text: str, task: PlanningTask) -> SequentialPlan:
         if name not in ACTIONS or len(args) != len(ACTIONS[name].parameters):
             raise PlanningError(f"plan line {number}: {raw!r} is not an action of the domain")
         try:
-            objects = [task.object_named(arg.lower()) for arg in args]
+            objects = tuple(task.object_named(arg.lower()) for arg in args)
         except KeyError as error:
             raise PlanningError(f"plan line {number}: unknown object {error.args[0]}") from None
-        steps.append(task.action_instance(name, objects))
-    return SequentialPlan(steps, task.problem.environment)
+        steps.append((name, objects))
+    return steps
 
 
+def read_plan(text: str, task: PlanningTask) -> SequentialPlan:
+    """A plan as planners write it as a UP ``SequentialPlan`` over ``task``'s problem
+    (:func:`parse_plan`, then unified-planning's action instances).
+
+    Raises :class:`planner.PlanningError` for a step that is not an action of the task.
+    """
+    return task.up_plan(parse_plan(text, task))

@@ -6,11 +6,14 @@ first-solution configuration; ``fast-downward-opt``: A* with LM-cut, optimal) an
 (``pyperplan``: greedy best-first search with h^FF, pure Python), the fallback when Fast
 Downward is not installed.
 
-Each engine runs as a child process on the PDDL files of :mod:`planner.pddl_io`, in its own
-session, so that on timeout (or Ctrl-C) the whole process group -- Fast Downward's driver,
-translator and search -- is terminated and reaped: no planner outlives :func:`solve`. Every
-plan is checked with unified-planning's sequential plan validator before it is returned.
-Outcomes are values (:class:`PlanStatus`); only bad input raises.
+Each engine runs in child processes on the PDDL files of :mod:`planner.pddl_io`, each in its
+own session, so that on timeout (or Ctrl-C) the whole process group is terminated and
+reaped: no planner outlives :func:`solve` (:mod:`planner.process`). Fast Downward runs
+without its driver (:mod:`planner.downward`): its translator in a fork of this interpreter,
+then its search binary, with the driver's options. Every plan is checked before it is
+returned (:mod:`planner.validate`, whose verdicts are those of unified-planning's sequential
+plan validator); a plan call imports no unified-planning. Outcomes are values
+(:class:`PlanStatus`); only bad input raises.
 
 >>> from planner.snapshot import Snapshot
 >>> snap = Snapshot({"platform": "place"}, {"start": "place", "platform_a": "platform"},
@@ -24,11 +27,9 @@ from __future__ import annotations
 
 import contextlib
 import enum
+import functools
 import importlib.util
 import math
-import os
-import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -38,12 +39,15 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from planner import downward
 from planner.domain import PlanningTask, build_task
 from planner.errors import PlanningError, PlanningValueError, UnknownEngineError
 from planner.notation import format_action, format_fact
-from planner.pddl_io import read_plan, write_task
+from planner.pddl_io import parse_plan, write_task
+from planner.process import ProcessOutcome, run_process
 from planner.simplify import eliminate_redundant_steps
 from planner.snapshot import Snapshot
+from planner.validate import Step, validate_steps
 
 __all__ = [
     "DEFAULT_ENGINE",
@@ -54,6 +58,7 @@ __all__ = [
     "ProcessOutcome",
     "available_engines",
     "check_actions",
+    "pddl_steps",
     "plan_from_actions",
     "run_process",
     "solve",
@@ -65,10 +70,6 @@ DEFAULT_ENGINE = "fast-downward"
 
 FALLBACK_ENGINE = "pyperplan"
 """The pure-Python engine used when Fast Downward is not available."""
-
-TERMINATE_GRACE_S = 0.5
-"""Seconds a planner gets to exit after SIGTERM before its process group is killed."""
-
 
 class PlanStatus(enum.Enum):
     """How a call to :func:`solve` ended (thesis 6.2.2: the plan, or why there is none)."""
@@ -125,24 +126,15 @@ class PlanResult:
 
 
 @dataclass(frozen=True)
-class ProcessOutcome:
-    """What a planner child process did: its exit code (``None`` if it was stopped),
-    whether the timeout stopped it, its output and its wall time."""
-
-    returncode: int | None
-    timed_out: bool
-    stdout: str
-    stderr: str
-    elapsed_s: float
-
-
-@dataclass(frozen=True)
 class EngineSpec:
     """A registered planner engine: how to run it and read its results.
 
     ``command(domain, problem, plan)`` gives the command line, ``plan_file(problem, plan)``
     where the plan appears, ``unavailable()`` why it cannot run (``None`` when it can),
-    ``no_plan(returncode)`` the status and reason for an exit without a plan.
+    ``no_plan(returncode)`` the status and reason for an exit without a plan. ``run``, when
+    given, runs the engine instead of ``command``: ``run(task, domain, problem, plan,
+    timeout)`` with :func:`planner.process.run_process`'s guarantees (Fast Downward without
+    its driver; ``command`` is then the equivalent driver command line).
     """
 
     name: str
@@ -152,24 +144,15 @@ class EngineSpec:
     plan_file: Callable[[Path, Path], Path]
     unavailable: Callable[[], str | None]
     no_plan: Callable[[int | None], tuple[PlanStatus, str]]
+    run: Callable[[PlanningTask, Path, Path, Path, float], ProcessOutcome] | None = None
 
 
 def _fast_downward_root() -> Path | None:
-    spec = importlib.util.find_spec("up_fast_downward")
-    if spec is None or not spec.submodule_search_locations:
-        return None
-    return Path(next(iter(spec.submodule_search_locations))) / "downward"
+    return downward.root()
 
 
 def _fast_downward_unavailable() -> str | None:
-    root = _fast_downward_root()
-    if root is None:
-        return "the up-fast-downward package is not installed"
-    if not (root / "fast-downward.py").is_file():
-        return f"Fast Downward's driver is missing ({root / 'fast-downward.py'})"
-    if not (root / "builds" / "release" / "bin" / "downward").is_file():
-        return f"Fast Downward's search binary is missing under {root / 'builds'}"
-    return None
+    return downward.unavailable(_fast_downward_root())
 
 
 def _fast_downward_command(
@@ -230,11 +213,13 @@ ENGINES: Mapping[str, EngineSpec] = MappingProxyType({
     "fast-downward": EngineSpec(
         "fast-downward", "Fast Downward, LAMA first solution (lama-first)", False,
         _fast_downward_command(["--alias", "lama-first"]),
-        lambda problem, plan: plan, _fast_downward_unavailable, _fast_downward_no_plan),
+        lambda problem, plan: plan, _fast_downward_unavailable, _fast_downward_no_plan,
+        functools.partial(downward.run, "fast-downward")),
     "fast-downward-opt": EngineSpec(
         "fast-downward-opt", "Fast Downward, A* with the LM-cut heuristic (optimal)", True,
         _fast_downward_command([], ["--search-options", "--search", "astar(lmcut())"]),
-        lambda problem, plan: plan, _fast_downward_unavailable, _fast_downward_no_plan),
+        lambda problem, plan: plan, _fast_downward_unavailable, _fast_downward_no_plan,
+        functools.partial(downward.run, "fast-downward-opt")),
     "pyperplan": EngineSpec(
         "pyperplan", "pyperplan, greedy best-first search with h^FF (pure Python)", False,
         _pyperplan_command, lambda problem, plan: problem.with_name(problem.name + ".soln"),
@@ -246,61 +231,6 @@ ENGINES: Mapping[str, EngineSpec] = MappingProxyType({
 def available_engines() -> list[str]:
     """The names of the engines that can run here."""
     return [name for name, spec in ENGINES.items() if spec.unavailable() is None]
-
-
-def _kill_group(process: subprocess.Popen[bytes]) -> None:
-    """Stop ``process`` and everything in its session: SIGTERM, a grace period, SIGKILL,
-    and reap it."""
-    for sig, wait in ((signal.SIGTERM, TERMINATE_GRACE_S), (signal.SIGKILL, None)):
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(process.pid, sig)
-        try:
-            process.wait(timeout=wait)
-            if sig == signal.SIGTERM:
-                # the leader is gone; its children may not be
-                with contextlib.suppress(ProcessLookupError, PermissionError):
-                    os.killpg(process.pid, signal.SIGKILL)
-            return
-        except subprocess.TimeoutExpired:
-            continue
-
-
-def run_process(
-    command: Sequence[str], timeout: float, *, cwd: Path | None = None
-) -> ProcessOutcome:
-    """Run a planner command in its own session under a wall-clock ``timeout``.
-
-    On timeout, on an exception (Ctrl-C included) and after a normal exit, the process group
-    is terminated and the child reaped, so no planner process outlives this call.
-    """
-    start = time.perf_counter()
-    process = subprocess.Popen(
-        list(command), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE, cwd=cwd, start_new_session=True,
-    )
-    timed_out = False
-    out, err = b"", b""
-    try:
-        out, err = process.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        timed_out = True
-    finally:
-        if process.returncode is None or timed_out:
-            _kill_group(process)
-        else:
-            # a normal exit: stragglers left in the group (none for FD) are killed too
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.killpg(process.pid, signal.SIGKILL)
-        if timed_out:
-            with contextlib.suppress(subprocess.TimeoutExpired, ValueError):
-                out, err = process.communicate(timeout=TERMINATE_GRACE_S)
-    return ProcessOutcome(
-        returncode=None if timed_out else process.returncode,
-        timed_out=timed_out,
-        stdout=out.decode(errors="replace"),
-        stderr=err.decode(errors="replace"),
-        elapsed_s=time.perf_counter() - start,
-    )
 
 
 def validate_plan(task: PlanningTask, plan: Any) -> str | None:
@@ -416,8 +346,11 @@ def solve(
             return result(PlanStatus.TIMEOUT,
                           f"the time limit of {timeout:g} s passed before the planner started")
         try:
-            outcome = run_process(spec.command(domain_path, problem_path, plan_path), remaining,
-                                  cwd=folder)
+            if spec.run is not None:
+                outcome = spec.run(task, domain_path, problem_path, plan_path, remaining)
+            else:
+                outcome = run_process(spec.command(domain_path, problem_path, plan_path),
+                                      remaining, cwd=folder)
         except OSError as error:
             return result(PlanStatus.ERROR, f"cannot start {spec.name}: {error}")
         if outcome.timed_out:
@@ -432,53 +365,47 @@ def solve(
             return result(status, reason)
         plan_text = answer_path.read_text(encoding="utf-8")
     try:
-        plan = read_plan(plan_text, task)
+        steps = parse_plan(plan_text, task)
     except PlanningError as error:
         return result(PlanStatus.ERROR, f"{spec.name} wrote a plan that cannot be read: {error}")
     if simplify:
-        shorter = _without_redundant_steps(task, plan)
-        if shorter is not None and validate_plan(task, shorter) is None:
-            removed = len(plan.actions) - len(shorter.actions)
+        shorter = eliminate_redundant_steps(task.initial_facts, task.supported_goals, steps)
+        if len(shorter) < len(steps) and validate_steps(task, shorter) is None:
+            removed = len(steps) - len(shorter)
             notes.append(f"removed {removed} redundant step(s) from the plan of {spec.name}")
-            return result(PlanStatus.SOLVED, None, task.to_actions(shorter))
-    invalid = validate_plan(task, plan)
+            return result(PlanStatus.SOLVED, None, task.shown_actions(shorter))
+    invalid = validate_steps(task, steps)
     if invalid is not None:
         return result(PlanStatus.ERROR, f"the plan of {spec.name} failed validation: {invalid}")
-    return result(PlanStatus.SOLVED, None, task.to_actions(plan))
-
-
-def _without_redundant_steps(task: PlanningTask, plan: Any) -> Any | None:
-    """The plan after greedy action elimination, or ``None`` if nothing was redundant."""
-    from unified_planning.plans import SequentialPlan
-
-    steps = [
-        (instance.action.name, tuple(str(arg.object().name) for arg in instance.actual_parameters))
-        for instance in plan.actions
-    ]
-    shorter = eliminate_redundant_steps(task.initial_facts, task.supported_goals, steps)
-    if len(shorter) == len(steps):
-        return None
-    return SequentialPlan([task.action_instance(name, args) for name, args in shorter],
-                          task.problem.environment)
+    return result(PlanStatus.SOLVED, None, task.shown_actions(steps))
 
 
 def plan_from_actions(
     task: PlanningTask, actions: Sequence[tuple[str, Sequence[str]] | str]
 ) -> Any:
     """A UP ``SequentialPlan`` for plan steps in the contract form (``("goto", ("a",))`` or
-    ``"goto(a)"``): ``goto`` leaves from where the robot is at that point, ``search`` on a
-    container with a ``maybe_in`` candidate is the containment search.
+    ``"goto(a)"``), as :func:`pddl_steps` reads them.
 
     Raises :class:`planner.PlanningValueError` for an unknown action, wrong arity or object.
     """
-    from unified_planning.plans import SequentialPlan
+    return task.up_plan(pddl_steps(task, actions))
 
+
+def pddl_steps(
+    task: PlanningTask, actions: Sequence[tuple[str, Sequence[str]] | str]
+) -> list[Step]:
+    """Plan steps in the contract form (``("goto", ("a",))`` or ``"goto(a)"``) as PDDL-level
+    steps: ``goto`` leaves from where the robot is at that point, ``search`` on a container
+    with a ``maybe_in`` candidate is the containment search.
+
+    Raises :class:`planner.PlanningValueError` for an unknown action, wrong arity or object.
+    """
     from planner.domain import ACTIONS
     from planner.notation import parse_action
     from planner.simplify import simulate
 
     state = set(task.initial_facts)
-    instances = []
+    steps: list[Step] = []
     for number, action in enumerate(actions, start=1):
         name, args = parse_action(action) if isinstance(action, str) else action
         args = tuple(args)
@@ -508,8 +435,8 @@ def plan_from_actions(
         outcome = simulate(state, [(operator, args)])
         if outcome is not None:
             state = outcome[0]
-        instances.append(task.action_instance(operator, args))
-    return SequentialPlan(instances, task.problem.environment)
+        steps.append((operator, args))
+    return steps
 
 
 def check_actions(
@@ -517,8 +444,8 @@ def check_actions(
     goals: Sequence[tuple[str, ...] | str],
     actions: Sequence[tuple[str, Sequence[str]] | str],
 ) -> str | None:
-    """Check plan steps against a snapshot with UP's plan validator: ``None`` when every
-    step is applicable in turn and the goals hold at the end, else the reason.
+    """Check plan steps against a snapshot (:func:`planner.validate.validate_steps`): ``None``
+    when every step is applicable in turn and the goals hold at the end, else the reason.
 
     Useful before executing or resuming a plan after the KB changed (thesis 6.2.2).
     Raises :class:`planner.PlanningValueError` for malformed input.
@@ -528,4 +455,4 @@ def check_actions(
         return "the goal " + ", ".join(map(format_fact, task.unsupported_goals)) + (
             " is not expressible in the planning domain"
         )
-    return validate_plan(task, plan_from_actions(task, actions))
+    return validate_steps(task, pddl_steps(task, actions))
