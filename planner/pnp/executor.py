@@ -301,6 +301,12 @@ class Executor:
         self._goal = set(net.places_of_kind(PlaceKind.GOAL))
         self._fail = set(net.places_of_kind(PlaceKind.FAIL))
         self._cache = {}
+        # the transitions whose input places hold enough tokens, in firing order; kept up
+        # to date as transitions fire (only those next to the fired one can change)
+        self._marked = {t for t in self._no_input}
+        self._marked.update(t for p in self.marking for t in net.outputs_of(p)
+                            if net.marking_enabled(self.marking, t))
+        self._ordered: list[str] | None = None
 
     def _record(self, event: str, **fields: Any) -> None:
         self.trace.write({"event": event, "step": self.steps, "time": self.time, **fields})
@@ -309,12 +315,22 @@ class Executor:
         return sorted(self._live.items(), key=lambda item: item[1].order)
 
     def _candidates(self) -> list[str]:
-        seen = dict.fromkeys(self._no_input)
-        for p in self.marking:
-            for t in self.net.outputs_of(p):
-                seen.setdefault(t)
-        return sorted((t for t in seen if self.net.marking_enabled(self.marking, t)),
-                      key=self._rank.__getitem__)
+        """The transitions the marking enables, by (rank, net position)."""
+        if self._ordered is None:
+            self._ordered = sorted(self._marked, key=self._rank.__getitem__)
+        return self._ordered
+
+    def _marking_changed(self, tid: str) -> None:
+        """Update the marked candidates after ``tid`` fired: only the transitions taking
+        tokens from its input or output places can have changed."""
+        net = self.net
+        for p in (*net.pre(tid), *net.post(tid)):
+            for t in net.outputs_of(p):
+                if net.marking_enabled(self.marking, t):
+                    self._marked.add(t)
+                else:
+                    self._marked.discard(t)
+        self._ordered = None
 
     def _value(self, atom: str) -> bool:
         action, dot, own = atom.rpartition(".")
@@ -394,6 +410,7 @@ class Executor:
         for call in calls:
             self._apply(call)
         self.marking = self.net.fire(self.marking, tid)
+        self._marking_changed(tid)
         self.fired.append(t.label)
         self._record("fire", transition=tid, label=t.label, conditions=asked,
                      marking=dict(sorted(self.marking.items())))

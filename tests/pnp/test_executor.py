@@ -10,6 +10,7 @@ from planner.pnp import (
     read_trace,
     replay,
 )
+from planner.pnp.rules import parse_rules
 from tests.pnp.helpers import Script, hand_net, run
 
 
@@ -233,3 +234,35 @@ def test_resume_with_an_explicit_safe_marking() -> None:
     after_goto = next(p for p in net.places if net.inputs_of(p) == ["t1"])
     ex.resume_with(net, marking={after_goto: 1})
     assert ex.run(10).fired[-2:] == ["pick(x,a).start", "pick(x,a).end"]
+
+
+def test_the_kept_candidate_set_is_the_one_the_marking_enables_after_every_firing(
+    monkeypatch,
+) -> None:
+    """The executor updates its candidates incrementally; they must always equal those the
+    whole net would give (interrupts, recovery, failures and a replan included)."""
+    checked = []
+    real = Executor._marking_changed
+
+    def checking(self, tid):
+        real(self, tid)
+        net = self.net
+        every = {t for t in net.transitions if net.marking_enabled(self.marking, t)}
+        assert set(self._candidates()) == every
+        checked.append(tid)
+
+    monkeypatch.setattr(Executor, "_marking_changed", checking)
+    rules = ("*if* obstacle *during* goto *do* say_excuse_me; restart_action\n"
+             "*if* action_failed *during* pick *do* fail_plan")
+    plan = ["goto(a)", "pick(x,a)", "goto(b)", "place(x,b)"]
+    net = compile_plan(plan, [*default_rules(plan), *parse_rules(rules)])
+    holder = []
+    ex = Executor(net, Script(steps={"goto(a)": 3}).factory(),
+                  lambda a: a == "obstacle" and holder[0].steps == 2)
+    holder.append(ex)
+    assert ex.run(50).status is ExecutionStatus.GOAL
+    ex.resume_with(compile_plan(["goto(c)"]))
+    assert ex.run(100).status is ExecutionStatus.GOAL
+    failing = Executor(net, Script(fails={"pick(x,a)"}).factory(), lambda a: False)
+    assert failing.run(50).status is ExecutionStatus.FAIL
+    assert len(checked) > 10
