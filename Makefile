@@ -35,10 +35,22 @@ plunit: deps
 pytest: deps
 	$(PY) -m pytest
 
+# Pinned results (golden files, same-seed runs) must not depend on the CPU: run them again
+# with every SIMD path numpy dispatches to at run time switched off (numpy's own list of
+# dispatch targets on this machine, e.g. X86_V3 X86_V4 AVX512_ICL AVX512_SPR on x86-64).
+SIMD_TESTS := tests/qsr tests/pnp tests/planner tests/sim2d tests/affordance tests/experiments
+SIMD_SELECT := golden or same_seed or determinis or numerics or pnml or pddl
+
 test: deps
 	@rc=0; \
+	before=$$($(PY) -m tests.tree_guard snapshot); \
 	swipl -g "consult('prolog/tests/tests.pl'), run_tests" -t halt || rc=1; \
 	$(PY) -m pytest || rc=1; \
+	simd=$$($(PY) -c 'from numpy._core._multiarray_umath import __cpu_dispatch__ as d; print(" ".join(d))'); \
+	echo "== pinned results again with numpy SIMD disabled: NPY_DISABLE_CPU_FEATURES=\"$$simd\""; \
+	NPY_DISABLE_CPU_FEATURES="$$simd" $(PY) -m pytest -q -p no:cacheprovider \
+	  -k "$(SIMD_SELECT)" $(SIMD_TESTS) || rc=1; \
+	$(PY) -m tests.tree_guard check "$$before" || rc=1; \
 	exit $$rc
 
 lint: deps

@@ -41,6 +41,8 @@ import math
 
 import numpy as np
 
+from qsr.numerics import bearing_deg_libm, near_edge, redecide
+
 __all__ = [
     "CARDIR",
     "CONE4",
@@ -97,13 +99,24 @@ def cardir_boxes(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     angle = np.where(angle < 0.0, 360.0 + angle, angle)
     sector = np.floor(angle / 45.0).astype(np.int64) % 8
     out = _COMPASS_TO_CARDIR[sector]
-    return np.where((dx == 0) & (dy == 0), np.int8(8), out).astype(np.int8)
+    out = np.where((dx == 0) & (dy == 0), np.int8(8), out).astype(np.int8)
+    # a bearing on a sector edge is decided with libm, as QSRlib does
+    edge = near_edge(angle / 45.0) & ((dx != 0) | (dy != 0))
+    return redecide(out, edge, _cardir_index, (), (dx, dy))
 
 
 def cardir_box_scalar(a: tuple[float, ...], b: tuple[float, ...]) -> str:
     """One pair of :func:`cardir_boxes` in plain Python (the per-pair benchmark baseline)."""
     dx = (b[0] + b[2]) / 2.0 - (a[0] + a[2]) / 2.0
     dy = (b[1] + b[3]) / 2.0 - (a[1] + a[3]) / 2.0
+    return _cardir_of_delta(dx, dy)
+
+
+def _cardir_index(dx: float, dy: float) -> int:
+    return CARDIR.index(_cardir_of_delta(dx, dy))
+
+
+def _cardir_of_delta(dx: float, dy: float) -> str:
     if dx == 0 and dy == 0:
         return "eq"
     angle = math.atan2(dx, dy) * _RAD_TO_DEG + 22.5
@@ -119,8 +132,15 @@ def relative_bearing(
     in ``[0, 360)`` counter-clockwise (0 = straight along the heading)."""
     g = np.asarray(ground_xy, dtype=float)
     t = np.asarray(target_xy, dtype=float)
+    heading = np.asarray(heading_deg, dtype=float)
     absolute = np.degrees(np.arctan2(t[..., 1] - g[..., 1], t[..., 0] - g[..., 0]))
-    return np.mod(absolute - np.asarray(heading_deg, dtype=float), 360.0)
+    beta = np.array(np.mod(absolute - heading, 360.0), dtype=float)
+    # sector edges (4 or 8 sectors) are multiples of 22.5 degrees: decide those with libm
+    return redecide(beta, near_edge(beta / 22.5), _relative_libm, (g, t), (heading,))
+
+
+def _relative_libm(ground, target, heading) -> float:
+    return (bearing_deg_libm(target[1] - ground[1], target[0] - ground[0]) - heading) % 360.0
 
 
 def sector_codes(beta: np.ndarray, sectors: int) -> np.ndarray:

@@ -33,6 +33,8 @@ import math
 
 import numpy as np
 
+from qsr.numerics import bearing_deg_libm, near_edge, near_value, redecide
+
 __all__ = ["TPCC", "DEICTIC", "tpcc_points", "tpcc_point_scalar", "deictic_bearing"]
 
 TPCC: tuple[str, ...] = (
@@ -48,6 +50,7 @@ DEICTIC: tuple[str, ...] = ("back", "left", "front", "right", "same")
 _SECTORS = ("lb", "bl", "fl", "lf", "rf", "fr", "br", "rb")
 _TWO_PI = 2 * math.pi
 _PARTITION = _TWO_PI / len(_SECTORS)
+_STRAIGHT_LOW, _STRAIGHT_HIGH = 0.00001, 0.99999  # QSRlib's |sin alpha| thresholds
 
 
 def _code_table() -> np.ndarray:
@@ -83,9 +86,16 @@ def tpcc_points(origin: np.ndarray, relatum: np.ndarray, referent: np.ndarray) -
     alpha = _positive_angle(angle_cb - angle_ba)
     sector = (alpha / _PARTITION).astype(np.int64) % 8
     s = np.abs(np.sin(alpha))
-    straight = ((s < 0.00001) | (s > 0.99999)).astype(np.int64)
+    straight = ((s < _STRAIGHT_LOW) | (s > _STRAIGHT_HIGH)).astype(np.int64)
     out = _code_table()[far, sector, straight]
-    return np.where(dist == 0, np.int8(TPCC.index("sam")), out).astype(np.int8)
+    out = np.where(dist == 0, np.int8(TPCC.index("sam")), out).astype(np.int8)
+    # on a sector edge or a straightness threshold, decide with libm as QSRlib does
+    edge = near_edge(alpha / _PARTITION) | near_value(s, _STRAIGHT_LOW) | near_value(s, _STRAIGHT_HIGH)
+    return redecide(out, edge & (dist != 0), _tpcc_index, (o, r, c))
+
+
+def _tpcc_index(origin, relatum, referent) -> int:
+    return TPCC.index(tpcc_point_scalar(origin, relatum, referent))
 
 
 def tpcc_point_scalar(
@@ -102,7 +112,7 @@ def tpcc_point_scalar(
     alpha = (angle_cb - angle_ba) % _TWO_PI
     name = _SECTORS[int(alpha / _PARTITION) % 8]
     s = abs(math.sin(alpha))
-    if s < 0.00001 or s > 0.99999:
+    if s < _STRAIGHT_LOW or s > _STRAIGHT_HIGH:
         return letter + "s" + name[1]
     return letter + name
 
@@ -117,4 +127,12 @@ def deictic_bearing(
     c = np.asarray(referent_xy, dtype=float)
     sight = np.degrees(np.arctan2(r[..., 1] - o[..., 1], r[..., 0] - o[..., 0]))
     to_ref = np.degrees(np.arctan2(c[..., 1] - r[..., 1], c[..., 0] - r[..., 0]))
-    return np.mod(to_ref - sight, 360.0)
+    beta = np.array(np.mod(to_ref - sight, 360.0), dtype=float)
+    # sector edges (4 or 8 sectors) are multiples of 22.5 degrees: decide those with libm
+    return redecide(beta, near_edge(beta / 22.5), _deictic_libm, (o, r, c))
+
+
+def _deictic_libm(origin, relatum, referent) -> float:
+    sight = bearing_deg_libm(relatum[1] - origin[1], relatum[0] - origin[0])
+    to_ref = bearing_deg_libm(referent[1] - relatum[1], referent[0] - relatum[0])
+    return (to_ref - sight) % 360.0

@@ -4,9 +4,11 @@ persists the KB, and works through a real pseudo-terminal."""
 from __future__ import annotations
 
 import io
+import os
 import random
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pexpect
@@ -22,9 +24,16 @@ SPATIAL = str(ROOT / "scenarios" / "spatial.toml")
 
 
 @pytest.fixture(scope="module")
-def console(tmp_path_factory: pytest.TempPathFactory) -> Console_:
-    out = Console(file=io.StringIO(), width=120, color_system=None)
-    return Console_(SPATIAL, out=out, kb_dir=None)
+def console(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Console_]:
+    # the fuzz below types `:save <random>` and `:pnp <random>`, which write relative to the
+    # working directory: run the whole module in a temporary one
+    cwd = Path.cwd()
+    os.chdir(tmp_path_factory.mktemp("console-cwd"))
+    try:
+        out = Console(file=io.StringIO(), width=120, color_system=None)
+        yield Console_(SPATIAL, out=out, kb_dir=None)
+    finally:
+        os.chdir(cwd)
 
 
 def output_of(console: Console_) -> str:
@@ -104,7 +113,7 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     kb_dir = tmp_path / "kb"
     env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": "dumb"}
     child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
-                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+                          cwd=str(tmp_path), env=env, encoding="utf-8", timeout=120)
     child.expect("sandy> ")
     rng = random.Random(7)  # fuzz through the terminal: random lines of words and symbols
     pieces = ["go", "to", "the", "platform", "a", "bring", "me", ":kb", ":ask", "halt.", ")))", "'",
@@ -128,7 +137,7 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
     assert child.exitstatus == 0
     # the KB persisted: a new session resumes with the learned colour
     child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
-                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+                          cwd=str(tmp_path), env=env, encoding="utf-8", timeout=120)
     child.expect("resumed")
     child.expect("sandy> ")
     child.sendline(":ask color(platform_a, C)")
