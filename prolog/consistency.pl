@@ -9,6 +9,7 @@ there is none.  Kinds and their Details lists:
 | is_a_cycle           | [Classes]                            |
 | disjoint_class       | [Class, C1, C2]                      |
 | disjoint_instance    | [Entity, C1, C2]                     |
+| class_conflict       | [Entity, C1, C2]                     |
 | domain               | [Relation, Subject, Object, Domain]  |
 | range                | [Relation, Subject, Object, Range]   |
 | functional           | [Relation, Subject, Values]          |
@@ -60,6 +61,9 @@ violation(M, disjoint_class, [C, A, B]) :-
 violation(M, disjoint_instance, [E, A, B]) :-
     M:disjoint(A, B),
     distinct(E, ( type_of(M, E, A), type_of(M, E, B) )).
+violation(M, class_conflict, [E, A, B]) :-
+    distinct(E, M:instance_of(E, _)),
+    class_conflict(M, E, A, B).
 violation(M, Kind, Details) :-
     M:relation(N, _, _),
     fact_violation(M, N, _, _, Kind, Details).
@@ -166,6 +170,7 @@ change_violation(M, tell(is_a(C, D)), K, Det) :- !,
 change_violation(M, retract(is_a(C, _)), K, Det) :- !,
     (   \+ is_class(M, C), K = unknown_class, class_use(M, C, Use), Det = [C, Use]
     ;   type_of_lost(M, C, E), entity_fact_violation(M, E, K, Det)
+    ;   type_of_lost(M, C, E), K = class_conflict, Det = [E, A, B], class_conflict(M, E, A, B)
     ).
 change_violation(M, tell(relation(N, D, R)), K, Det) :- !,
     (   K = unknown_class, Det = [X, relation(N, D, R)],
@@ -188,6 +193,7 @@ change_violation(M, tell(instance_of(E, C)), K, D) :- !,
     (   \+ is_class(M, C)
     ->  K = unknown_class, D = [C, instance_of(E, C)]
     ;   entity_disjoint(M, E, K, D)
+    ;   K = class_conflict, D = [E, A, B], class_conflict(M, E, A, B)
     ).
 change_violation(M, retract(instance_of(E, _)), K, D) :- !,
     entity_fact_violation(M, E, K, D).
@@ -225,6 +231,15 @@ functional_subject(M, N, S) :-
 entity_disjoint(M, E, disjoint_instance, [E, A, B]) :-
     M:disjoint(A, B),
     type_of(M, E, A), type_of(M, E, B).
+
+%  class_conflict(+M, +E, -A, -B): E is asserted to be of two classes neither of which is a
+%  kind of the other (a side table called a radio). A thing has one class; a second label
+%  may only refine it (grounding and phi_ISM retract the general class) or generalise it.
+%  Classes declared disjoint are reported as disjoint_instance instead.
+class_conflict(M, E, A, B) :-
+    M:instance_of(E, A), M:instance_of(E, B), A @< B,
+    \+ kind_of(M, A, B), \+ kind_of(M, B, A),
+    \+ entity_disjoint(M, E, _, _).
 
 entity_fact_violation(M, E, K, D) :-
     M:relation(N, _, _),

@@ -32,6 +32,9 @@ violation_words(disjoint_class, [C, A, B]) -->
     fmt("the class ~w is under both ~w and ~w, which are disjoint", [C, A, B]).
 violation_words(disjoint_instance, [E, A, B]) -->
     fmt("~w cannot be both a ~w and a ~w: the classes are disjoint", [E, A, B]).
+violation_words(class_conflict, [E, A, B]) -->
+    fmt("~w cannot be both a ~w and a ~w: a thing has one class, which a label may only refine",
+        [E, A, B]).
 violation_words(domain, [N, S, O, D]) -->
     fmt("~w(~w, ~w): ~w is not known to be a ~w (the domain of ~w)", [N, S, O, S, D, N]).
 violation_words(range, [N, S, O, class]) --> !,

@@ -26,6 +26,27 @@ test(disjoint_instance) :-
     kinds(M, [tell(instance_of(x, room)), tell(instance_of(x, object))], [disjoint_instance]),
     kb_drop(M).
 
+test(class_conflict) :-
+    kb_new(M),
+    kb_apply(M, [tell(is_a(table, object)), tell(is_a(side_table, table)),
+                 tell(is_a(radio, object)), tell(instance_of(t, side_table))], true, committed(_)),
+    kinds(M, [tell(instance_of(t, radio))], [class_conflict]),
+    % a more general or a more specific class is no conflict
+    kb_apply(M, [tell(instance_of(t, table))], true, committed(_)),
+    kb_apply(M, [tell(instance_of(u, table)), tell(instance_of(u, side_table))], true, committed(_)),
+    violations(M, []),
+    % unchecked, the conflict is there for the full check to find
+    kb_apply(M, [tell(instance_of(w, radio)), tell(instance_of(w, side_table))], false, committed(_)),
+    violations(M, [violation(class_conflict, [w, radio, side_table])]),
+    kb_drop(M).
+
+test(class_conflict_when_a_class_link_goes) :-
+    kb_new(M),
+    kb_apply(M, [tell(is_a(table, object)), tell(is_a(side_table, table)),
+                 tell(instance_of(t, side_table)), tell(instance_of(t, table))], true, committed(_)),
+    kinds(M, [retract(is_a(side_table, table)), tell(is_a(side_table, object))], [class_conflict]),
+    kb_drop(M).
+
 test(domain_and_range) :-
     kb_new(M),
     kb_apply(M, [tell(instance_of(r, room)), tell(instance_of(o, object))], true, committed(_)),
