@@ -1,12 +1,22 @@
 """Benchmark of the knowledge base (issue 2): asserts/s, query latency, incremental check.
 
 Prints figures; nothing is asserted.  For scale: KnowRob's published figure is about
-0.2 s per fact through its ROS interface.  Run: ``.venv/bin/python bench/kb.py``.
+0.2 s per fact through its ROS interface.  Run: ``.venv/bin/python bench/kb.py``
+(``--bulk`` for the bulk figures of issue 19 alone).
+
+The bulk figures (issue 19) are ratios to a floor measured in the same run: inserting
+100k ``instance_of`` facts in one checked transaction (``KnowledgeBase.apply``) against the
+same ``assertz`` calls in a native ``swipl`` process, and listing the 100k instances
+(``KnowledgeBase.instances``) against ``findall/3`` over them there.  Times are CPU seconds
+(this process: Python and the embedded Prolog; the floor: ``statistics(cputime)``), so a
+busy machine does not skew them; targets: at most 8x and at least 200k facts/s for the
+insert, at most 60 ms for the listing.
 """
 
 from __future__ import annotations
 
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -152,8 +162,69 @@ def bench_consistency() -> None:
         kb.close()
 
 
+BULK = 100_000
+
+NATIVE = """
+facts(N, Fs) :- N1 is N - 1,
+    findall(instance_of(E, object), (between(0, N1, I), format(atom(E), 'x~d', [I])), Fs).
+cpu(G, T) :- garbage_collect, statistics(cputime, T0), call(G), statistics(cputime, T1),
+    T is T1 - T0.
+main :- facts(%d, Fs), dynamic(nat:instance_of/2),
+    cpu(forall(member(F, Fs), assertz(nat:F)), Insert),
+    cpu(findall(E, nat:instance_of(E, object), _), List),
+    format("~6f ~6f~n", [Insert, List]).
+"""
+
+
+def native_floor(n: int) -> tuple[float, float]:
+    """CPU seconds of ``n`` plain asserts and of listing them, in a native ``swipl``."""
+    with tempfile.TemporaryDirectory(prefix="sandy-bench-") as folder:
+        script = f"{folder}/native.pl"
+        with open(script, "w", encoding="utf-8") as file:
+            file.write(NATIVE % n)
+        out = subprocess.run(["swipl", "-q", "-g", "main", "-t", "halt", script],
+                             capture_output=True, text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1])
+
+
+def cpu(fn) -> tuple[float, object]:
+    """CPU seconds of ``fn()`` in this process (Python and the embedded Prolog)."""
+    start = time.process_time()
+    value = fn()
+    return time.process_time() - start, value
+
+
+def bench_bulk(n: int = BULK, repeats: int = 3) -> None:
+    """Bulk insert and listing against native swipl (issue 19)."""
+    print(f"== bulk: {n} instance_of facts in one checked transaction, then listed")
+    inserts, listings, floors = [], [], []
+    for _ in range(repeats):
+        kb = KnowledgeBase()
+        changes = [Change.tell("instance_of", f"x{i}", "object") for i in range(n)]
+        seconds, result = cpu(lambda kb=kb, changes=changes: kb.apply(changes))
+        assert result.committed and len(result.changes) == n
+        inserts.append(seconds)
+        seconds, names = cpu(lambda kb=kb: kb.instances("object"))
+        assert len(names) == n
+        listings.append(seconds)
+        kb.close()
+        floors.append(native_floor(n))
+    insert, listing = statistics.median(inserts), statistics.median(listings)
+    native_insert = statistics.median(f[0] for f in floors)
+    native_list = statistics.median(f[1] for f in floors)
+    print(f"insert  {insert * 1e3:8.1f} ms cpu  {n / insert:9.0f} facts/s (target >= 200000)"
+          f"  native swipl assertz {native_insert * 1e3:6.1f} ms"
+          f"  ratio {insert / native_insert:5.1f}x (target <= 8x)")
+    print(f"listing {listing * 1e3:8.1f} ms cpu (target <= 60 ms)"
+          f"  native swipl findall {native_list * 1e3:6.1f} ms"
+          f"  ratio {listing / native_list:5.1f}x")
+
+
 def main() -> int:
     print(f"python {sys.version.split()[0]}")
+    bench_bulk()
+    if "--bulk" in sys.argv[1:]:
+        return 0
     bench_asserts()
     bench_queries()
     bench_consistency()

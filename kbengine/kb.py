@@ -40,6 +40,8 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import itertools
+import operator
 import threading
 import weakref
 from collections.abc import Iterator, Mapping, Sequence
@@ -56,7 +58,16 @@ from kbengine.errors import (
     KBSyntaxError,
     KBValueError,
 )
-from kbengine.terms import Change, Term, Text, Var, check_name, quote, read_canonical
+from kbengine.terms import (
+    Change,
+    Term,
+    Text,
+    Var,
+    check_name,
+    quote,
+    quote_all,
+    read_canonical,
+)
 
 __all__ = [
     "Change",
@@ -196,6 +207,7 @@ class _Engine:
             if not self.n.call_predicate(None, self.n.Q_FLAGS, pred, t):
                 raise KBError(f"cannot load {_prolog_file()}: {self._take_exception()}")
         self._py = self.n.predicate(b"py", 2, b"sandy")
+        self._py_names = self.n.predicate(b"py_names", 2, b"sandy")
 
     @classmethod
     def get(cls) -> _Engine:
@@ -258,8 +270,12 @@ class _Engine:
 
         ``request`` is a Term, or text made only of :func:`quote` output.
         """
-        n = self.n
         text = request if isinstance(request, str) else quote(request)
+        return read_canonical(self._reply(self._py, text))
+
+    def _reply(self, predicate: Any, text: str) -> str:
+        """Call ``predicate(Text, Reply)`` of sandy.pl on ``text``; the reply string."""
+        n = self.n
         data = text.encode("utf-8")
         # Two term refs per thread, made once outside any frame and overwritten by each
         # request: cheaper than a foreign frame per call.  Their old contents become
@@ -267,13 +283,31 @@ class _Engine:
         a0 = self._attached.refs
         n.put_chars(a0, n.PL_STRING | n.REP_UTF8, len(data), data)
         n.put_variable(a0 + 1)
-        if not n.call_predicate(None, n.Q_FLAGS, self._py, a0):
+        if not n.call_predicate(None, n.Q_FLAGS, predicate, a0):
             name = text.split("(", 1)[0]
             raise KBQueryError(f"{name} failed: {self._take_exception()}")
         reply = self._text(a0 + 1, n.CVT_STRING)
         if reply is None:
             raise KBQueryError(f"{text.split('(', 1)[0]}: no reply from Prolog")
-        return read_canonical(reply)
+        return reply
+
+    def names(self, module: str, goal: Term, var: Var) -> Any:
+        """The solutions of ``var`` in ``goal`` through sandy:py_names/2: a list of names
+        read from one flat string when they are all atoms, else py/2's reply
+        (``ok(Solutions)`` or ``error(Class, Text)``)."""
+        request = quote(Term("names", (module, goal, var)))
+        with self.lock:
+            self._attach()
+            self._drop_pending()
+            reply = self._reply(self._py_names, request)
+            if reply.startswith("n"):
+                count, _, body = reply[1:].partition("\n")
+                names = body.split("\n") if count != "0" else []
+                if len(names) == int(count):
+                    return names
+                # a name with a newline in it: ask for the canonical reply instead
+                return self._request(Term("run", (module, goal, var)))
+            return read_canonical(reply[1:])
 
     def call(self, pred: str, *args: Any) -> Any:
         """Run the request ``pred(*args)`` of sandy:py/2 under the lock; return its reply.
@@ -287,8 +321,10 @@ class _Engine:
             return self._request(Term(name, tuple(args)))
 
     def apply(self, module: str, changes: Sequence[Change], check: bool) -> Any:
-        """The ``apply`` request, its text built change by change from :func:`quote`."""
-        text = (f"apply({quote(module)},[{','.join(map(_quote_change, changes))}],"
+        """The ``apply_runs`` request: the changes as runs of one operation and predicate,
+        their arguments in one flat list (``sandy.pl``'s runs_changes/2), written by
+        :func:`quote_all` -- a bulk insert costs few tokens per fact to write and read."""
+        text = (f"apply_runs({quote(module)},[{_runs_text(changes)}],"
                 f"{'true' if check else 'false'})")
         with self.lock:
             self._attach()
@@ -320,14 +356,49 @@ def _change_term(change: Change) -> Term:
     return Term(change.op, (Term(change.pred, tuple(change.args)),))
 
 
-def _quote_change(change: Change) -> str:
-    """``quote(_change_term(change))``, faster: bulk transactions have many changes."""
-    if change.op not in ("tell", "retract"):
-        raise KBValueError(f"a change is tell or retract, not {change.op!r}")
-    check_name(change.pred, "predicate")
-    if not change.args:
-        return f"{change.op}({change.pred})"
-    return f"{change.op}({change.pred}({','.join(map(quote, change.args))}))"
+def _runs_text(changes: Sequence[Change]) -> str:
+    """The changes for ``apply_runs``: a run of consecutive changes with the same operation,
+    predicate and arity as one ``run(Op, Pred, Arity, [Args...])``, a lone change (or one
+    without arguments) as ``Op(Pred(Args...))``."""
+    parts: list[str] = []
+    checked: set[tuple[str, str]] = set()
+    start, count = 0, len(changes)
+    while start < count:
+        first = changes[start]
+        op, pred, arity = first.op, first.pred, len(first.args)
+        if (op, pred) not in checked:
+            if op not in ("tell", "retract"):
+                raise KBValueError(f"a change is tell or retract, not {op!r}")
+            check_name(pred, "predicate")
+            checked.add((op, pred))
+        end = start + 1
+        while (end < count and changes[end].pred == pred and changes[end].op == op
+               and len(changes[end].args) == arity):
+            end += 1
+        if arity == 0:
+            parts.extend(f"{op}({pred})" for _ in range(end - start))
+        elif end - start == 1:
+            parts.append(f"{op}({pred}({quote_all(first.args)}))")
+        else:
+            values = [value for change in changes[start:end] for value in change.args]
+            parts.append(f"run({op},{pred},{arity},[{quote_all(values)}])")
+        start = end
+    return ",".join(parts)
+
+
+def _effective(changes: Sequence[Change], compact: Sequence[Any]) -> tuple[Change, ...]:
+    """The effective changes from the compact reply: an index (or a ``From-To`` run of
+    indices) of a change that took effect as given, else the stored form."""
+    effective: list[Change] = []
+    for item in compact:
+        if isinstance(item, int):
+            effective.append(changes[item])
+        elif isinstance(item, Term) and item.name == "-":
+            first, last = item.args
+            effective.extend(changes[first:last + 1])
+        else:
+            effective.append(_change_of(item))
+    return tuple(effective)
 
 
 def _change_of(term: Term) -> Change:
@@ -550,8 +621,7 @@ class KnowledgeBase(_Mutations):
                 _raise_error(result, change=True)
             if result.name == "rolled_back":
                 return TransactionResult(False, tuple(_violation_of(v) for v in result.args[0]))
-            effective = tuple(changes[t] if isinstance(t, int) else _change_of(t)
-                              for t in result.args[0])
+            effective = _effective(changes, result.args[0])
             if effective and self._journal is not None:
                 try:
                     self._journal.append(effective)
@@ -682,11 +752,21 @@ class KnowledgeBase(_Mutations):
 
     def instances(self, cls: str | None = None) -> list[str]:
         """Every instance (of ``cls`` through the hierarchy, when given), sorted."""
-        if cls is None:
-            rows = self.ask("instance", Var("E"))
+        entity = Var("E")
+        if cls is None:  # every asserted membership; the set below drops repeats
+            goal = Term("instance_of", (entity, Var("_")))
         else:
-            rows = self.ask("type_of", Var("E"), check_name(cls, "class"))
-        return sorted({r["E"] for r in rows})
+            goal = Term("type_of", (entity, check_name(cls, "class")))
+        return _sorted_unique(self._names(goal, entity))
+
+    def _names(self, goal: Term, var: Var) -> list[str]:
+        """The solutions of ``var`` in ``goal`` (entity names), from one flat reply."""
+        result = self._engine.names(self._module, goal, var)
+        if isinstance(result, list):
+            return result
+        if result.name == "error":
+            _raise_error(result)
+        return [str(name) for name in result.args[0]]
 
     def type_of(self, entity: str) -> list[str]:
         """Every class of ``entity``, the most specific first, ending with ``thing``."""
@@ -789,6 +869,14 @@ class KnowledgeBase(_Mutations):
     def _call(self, pred: str, *args: Any) -> Any:
         """Call ``sandy:pred(Module, *args, Result)`` (for kbengine's own modules)."""
         return self._engine.call(pred, self._module, *args)
+
+
+def _sorted_unique(names: list[str]) -> list[str]:
+    """``sorted(set(names))``, faster on the (already sorted) listings Prolog returns."""
+    names.sort()
+    if any(map(operator.eq, names, itertools.islice(names, 1, None))):
+        return list(dict.fromkeys(names))
+    return names
 
 
 def _var_names(args: Sequence[Any]) -> list[str]:

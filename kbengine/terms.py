@@ -36,6 +36,7 @@ __all__ = [
     "encode_value",
     "is_name",
     "quote",
+    "quote_all",
     "read_canonical",
 ]
 
@@ -173,6 +174,18 @@ def quote(value: Any) -> str:
     if isinstance(value, list | tuple):
         return "[" + ",".join(quote(a) for a in value) + "]"
     raise KBValueError(f"cannot write {type(value).__name__} {value!r} as a Prolog term")
+
+
+def quote_all(values: Sequence[Any]) -> str:
+    """``",".join(map(quote, values))``, faster for a bulk transaction: a run of plain
+    atoms (``str`` with nothing to escape) is checked once, not value by value.
+
+    >>> quote_all(["x1", "object", 3])
+    "'x1','object',3"
+    """
+    if all(type(value) is str for value in values) and _PLAIN.match("".join(values)):
+        return "'" + "','".join(values) + "'" if values else ""
+    return ",".join(map(quote, values))
 
 
 def encode_value(value: Any) -> Any:

@@ -31,6 +31,9 @@ messages.pl puts each violation into words.
             supported_by/3             % +M, ?Object, ?Support
           ]).
 
+:- use_module(library(apply), [partition/4]).
+:- use_module(library(lists), [append/3, member/2]).
+:- use_module(library(pairs), [group_pairs_by_key/2]).
 :- use_module(tbox, [class/2, is_class/2, subclass_of/3, kind_of/3]).
 :- use_module(abox, [type_of/3]).
 :- use_module(relations, [support_relation/1, negative_relation/2, is_relation/2]).
@@ -152,10 +155,43 @@ supported_by(M, X, S) :-
 %! check_changes(+M, +Changes, -Violations) is det.
 %  The violations that the applied Changes (a list of tell(Fact) / retract(Fact), ground,
 %  in stored form) can have caused, as a sorted list of violation(Kind, Details).
+%  A bulk insert tells instance_of(E, C) for many new entities of few classes: the
+%  violations of an entity whose only class is C depend on C alone, so they are found once
+%  per class (single_class_violations/3) and copied to its entities.
 check_changes(M, Changes, Vs) :-
+    partition(single_class_tell(M), Changes, Singles, Others),
     findall(violation(K, D),
-            ( member(C, Changes), change_violation(M, C, K, D) ), Vs0),
+            ( member(C, Others), change_violation(M, C, K, D) ), Vs1),
+    single_class_violations(M, Singles, Vs2),
+    append(Vs1, Vs2, Vs0),
     sort(Vs0, Vs).
+
+% tell(instance_of(E, C)) where C is the only asserted class of E.
+single_class_tell(M, tell(instance_of(E, C))) :-
+    \+ ( M:instance_of(E, D), D \== C ).
+
+% What change_violation/4 gives for each of Singles, found once per class: an entity
+% whose one class is C has exactly the types kind_of(M, C, _), and no class conflict.
+single_class_violations(_, [], []) :- !.
+single_class_violations(M, Singles, Vs) :-
+    findall(C-E, member(tell(instance_of(E, C)), Singles), Pairs0),
+    keysort(Pairs0, Pairs),
+    group_pairs_by_key(Pairs, Groups),
+    findall(violation(K, D),
+            ( member(C-Es, Groups),
+              findall(X-K0-D0, class_violation(M, C, X, K0, D0), Templates),
+              Templates \== [],
+              member(E, Es),
+              member(T, Templates),
+              copy_term(T, E-K-D) ),
+            Vs).
+
+class_violation(M, C, E, K, D) :-
+    (   \+ is_class(M, C)
+    ->  K = unknown_class, D = [C, instance_of(E, C)]
+    ;   K = disjoint_instance, D = [E, A, B],
+        M:disjoint(A, B), kind_of(M, C, A), kind_of(M, C, B)
+    ).
 
 change_violation(M, tell(is_a(C, D)), K, Det) :- !,
     (   \+ is_class(M, D), K = unknown_class, Det = [D, is_a(C, D)]

@@ -29,7 +29,8 @@ query, a derived predicate told), `value` (instantiation, type or domain errors)
             kb_parse_fact/3,           % +M, +Text, -Result
             kb_check_changes/3,        % +M, +Changes, -Violations
             kb_bench/3,                % +M, +Goals, -Seconds
-            py/2                       % +In, -Out
+            py/2,                      % +In, -Out
+            py_names/2                 % +In, -Out
           ]).
 
 :- use_module(tbox).
@@ -43,6 +44,7 @@ query, a derived predicate told), `value` (instantiation, type or domain errors)
 :- use_module(library(error), [instantiation_error/1, must_be/2]).
 :- use_module(library(apply), [foldl/4, maplist/3]).
 :- use_module(library(lists), [append/3, member/2]).
+:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4]).
 
 %! kb_new(-M) is det.
 %  Creates a fresh KB module with the basic concept hierarchy and the built-in relations.
@@ -140,7 +142,11 @@ kb_apply(M, Changes, Check, Result) :-
 % input change that took effect unchanged, the stored form of the others.
 kb_apply_compact(M, Changes, Check, Result) :-
     catch(apply_checked(M, Changes, Check, R), E, error_result(E, R)),
-    Result = R.
+    (   R = committed(Ann)
+    ->  compact_ranges(Ann, Compact),
+        Result = committed(Compact)
+    ;   Result = R
+    ).
 
 apply_checked(M, Changes, Check, Result) :-
     must_be(list, Changes),
@@ -162,25 +168,95 @@ apply_checked(M, Changes, Check, Result) :-
 expand_effective([], _, _, []).
 expand_effective([A|As], Cs, I, [E|Es]) :-
     (   integer(A)
-    ->  Skip is A - I, length(Pre, Skip), append(Pre, [E|Cs1], Cs),
+    ->  Skip is A - I, drop_(Skip, Cs, [E|Cs1]),
         I1 is A + 1,
         expand_effective(As, Cs1, I1, Es)
     ;   E = A,
         expand_effective(As, Cs, I, Es)
     ).
 
+drop_(0, L, L) :- !.
+drop_(N, [_|T], L) :- N1 is N - 1, drop_(N1, T, L).
+
+% compact_ranges(+Annotated, -Compact): runs of consecutive indices as From-To, so that a
+% bulk insert that took effect whole replies with one term instead of one per change.
+compact_ranges([], []).
+compact_ranges([A|As], Out) :-
+    (   integer(A)
+    ->  index_run(As, A, To, Rest),
+        (   To =:= A -> Out = [A|Out1] ; Out = [A-To|Out1] ),
+        compact_ranges(Rest, Out1)
+    ;   Out = [A|Out1],
+        compact_ranges(As, Out1)
+    ).
+
+index_run([B|Bs], A, To, Rest) :-
+    integer(B), B =:= A + 1, !,
+    index_run(Bs, B, To, Rest).
+index_run(Rest, A, A, Rest).
+
+%! runs_changes(+Runs, -Changes) is det.
+%  The changes of a bulk request: each run(Op, Pred, Arity, Args) stands for the changes
+%  Op(Pred(A1, ..., AArity)) taking Args Arity at a time, in order (Arity >= 1); any other
+%  element is one change as it is.  Fewer tokens to read than one term per change.
+runs_changes([], []).
+runs_changes([R|Rs], Changes) :-
+    (   nonvar(R), R = run(Op, P, N, Args)
+    ->  must_be(oneof([tell, retract]), Op),
+        must_be(atom, P),
+        must_be(positive_integer, N),
+        must_be(list, Args),
+        run_changes(Args, Op, P, N, Changes, Tail)
+    ;   Changes = [R|Tail]
+    ),
+    runs_changes(Rs, Tail).
+
+run_changes([], _, _, _, Tail, Tail) :- !.
+run_changes(Args, Op, P, N, [C|Cs], Tail) :-
+    length(FArgs, N),
+    (   append(FArgs, Rest, Args) -> true
+    ;   domain_error(run_of_arity(N), Args)
+    ),
+    F =.. [P|FArgs],
+    C =.. [Op, F],
+    run_changes(Rest, Op, P, N, Cs, Tail).
+
+% apply_changes(+M, +Changes, -Annotated): the class names of instance_of/2 tells are
+% validated once per transaction (Valid, an assoc of the names already checked), not once
+% per fact: a bulk insert names few classes many times.
 apply_changes(M, Changes, Eff) :-
-    apply_changes(Changes, M, 0, Eff).
+    empty_assoc(Valid),
+    apply_changes(Changes, M, 0, Valid, Eff).
 
-apply_changes([], _, _, []).
-apply_changes([C|Cs], M, I, Eff) :-
-    apply_change(M, C, I, Eff, Tail),
+apply_changes([], _, _, _, []).
+apply_changes([C|Cs], M, I, Valid0, Eff) :-
+    apply_change(M, C, I, Valid0, Valid, Eff, Tail),
     I1 is I + 1,
-    apply_changes(Cs, M, I1, Tail).
+    apply_changes(Cs, M, I1, Valid, Tail).
 
-apply_change(_, C, _, _, _) :- var(C), !, instantiation_error(C).
-apply_change(M, tell(F0), I, Eff, Tail) :- !,
+apply_change(_, C, _, _, _, _, _) :- var(C), !, instantiation_error(C).
+apply_change(M, tell(F0), I, Valid0, Valid, Eff, Tail) :-
+    nonvar(F0), F0 = instance_of(_, C), atom(C), !,
+    (   get_assoc(C, Valid0, _)
+    ->  Valid = Valid0, F = F0
+    ;   canonical_fact(M, F0, F),
+        put_assoc(C, Valid0, true, Valid)
+    ),
+    tell_fact(M, F0, F, I, Eff, Tail).
+apply_change(M, tell(F0), I, Valid, Valid, Eff, Tail) :- !,
     canonical_fact(M, F0, F),
+    tell_fact(M, F0, F, I, Eff, Tail).
+apply_change(M, retract(P0), _, Valid, Valid, Eff, Tail) :- !,
+    canonical_fact(M, P0, P),
+    findall(P, M:P, Found0),
+
+    list_to_set_(Found0, Found),
+    foldl(retract_fact(M), Found, Eff, Tail).
+apply_change(_, C, _, _, _, _, _) :-
+    throw(error(domain_error(kb_change, C), _)).
+
+% tell_fact(+M, +Given, +Stored, +Index, -Eff, ?Tail): assert Stored unless it is there.
+tell_fact(M, F0, F, I, Eff, Tail) :-
     (   ground(F) -> true
     ;   throw(error(instantiation_error, context(tell/1, 'a fact to tell must be ground')))
     ),
@@ -190,14 +266,6 @@ apply_change(M, tell(F0), I, Eff, Tail) :- !,
     ;   assertz(M:F),
         (   F == F0 -> Eff = [I|Tail] ; Eff = [tell(F)|Tail] )
     ).
-apply_change(M, retract(P0), _, Eff, Tail) :- !,
-    canonical_fact(M, P0, P),
-    findall(P, M:P, Found0),
-
-    list_to_set_(Found0, Found),
-    foldl(retract_fact(M), Found, Eff, Tail).
-apply_change(_, C, _, _, _) :-
-    throw(error(domain_error(kb_change, C), _)).
 
 retract_fact(M, relation(N, D, R), Eff, Tail) :- !,
     G =.. [N, _, _],
@@ -321,6 +389,24 @@ py(In, Out) :-
     catch(py_request(In, R0), E, error_result(E, R0)),
     format(string(Out), "~k", [R0]).
 
+%! py_names(+In:string, -Out:string) is det.
+%  The entry point for large listings: In is a request names(M, Goal, Var) (read as by
+%  py/2), whose solutions are the instances of Var for the read-only query Goal.  When each
+%  is an atom, Out is "n" followed by their number, a newline and the atoms joined by
+%  newlines: one flat string that kbengine.kb splits once (it checks the count, so an atom
+%  with a newline in it is noticed, and the listing asked again through py/2).  Otherwise
+%  (other terms, an error) Out is "k" followed by py/2's reply ok(Solutions) or
+%  error(Class, Text).
+py_names(In, Out) :-
+    catch(py_request(In, R0), E, error_result(E, R0)),
+    (   R0 = ok(Names), maplist(atom, Names)
+    ->  length(Names, N),
+        atomic_list_concat(Names, '\n', Joined),
+        format(string(Header), "n~d\n", [N]),
+        string_concat(Header, Joined, Out)
+    ;   format(string(Out), "k~k", [R0])
+    ).
+
 py_request(In, R) :-
     term_string(T, In, [quasi_quotations(QQ), double_quotes(string), back_quotes(codes)]),
     (   QQ == [] -> true
@@ -333,11 +419,15 @@ py_request(In, R) :-
 py_op(new, M) :- kb_new(M).
 py_op(drop(M), ok) :- kb_drop(M).
 py_op(run(M, Goal, Vars), R) :- kb_run(M, Goal, Vars, R).
+py_op(names(M, Goal, Var), R) :- kb_run(M, Goal, Var, R).
 py_op(count(M, Goal), R) :- kb_count(M, Goal, R).
 py_op(exists(M, Goal), R) :- kb_exists(M, Goal, R).
 py_op(run_text(M, Text), R) :- kb_run_text(M, Text, R).
 py_op(run_text(M, Text, Strict), R) :- kb_run_text(M, Text, Strict, R).
 py_op(apply(M, Changes, Check), R) :- kb_apply_compact(M, Changes, Check, R).
+py_op(apply_runs(M, Runs, Check), R) :-
+    catch(runs_changes(Runs, Changes), E, true),
+    (   var(E) -> kb_apply_compact(M, Changes, Check, R) ; error_result(E, R) ).
 py_op(violations(M), R) :- kb_violations(M, R).
 py_op(facts(M), R) :- kb_facts(M, R).
 py_op(types(M, E), R) :- kb_types(M, E, R).

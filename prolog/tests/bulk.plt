@@ -1,0 +1,118 @@
+/** <module> Tests of the bulk paths of sandy.pl: class names validated once per
+transaction, the per-class check of new single-class instances, bulk requests (runs) and
+compact replies, flat listings (py_names/2)
+*/
+:- use_module('../sandy').
+:- use_module('../consistency').
+
+:- begin_tests(bulk).
+
+% What check_changes/3 gave before it grouped single-class instances: change by change.
+reference_check(M, Changes, Vs) :-
+    findall(violation(K, D),
+            ( member(C, Changes), sandy_consistency:change_violation(M, C, K, D) ), Vs0),
+    sort(Vs0, Vs).
+
+office(M) :-
+    kb_new(M),
+    kb_apply(M, [tell(is_a(furniture, object)), tell(is_a(table, furniture)),
+                 tell(is_a(side_table, table)), tell(is_a(radio, object)),
+                 tell(is_a(tool, object)), tell(is_a(screwdriver, tool)),
+                 tell(disjoint(tool, furniture))], true, committed(_)).
+
+test(single_class_instances_are_checked_as_change_by_change) :-
+    office(M),
+    % some violate (an unknown class, a disjointness through a second class, a radio table)
+    Changes = [tell(instance_of(t1, table)), tell(instance_of(t2, side_table)),
+               tell(instance_of(s1, screwdriver)), tell(instance_of(g1, gadget)),
+               tell(instance_of(x1, screwdriver)), tell(instance_of(x1, table)),
+               tell(instance_of(r1, radio)), tell(instance_of(r1, side_table)),
+               tell(instance_of(p1, place)), tell(instance_of(t3, table))],
+    kb_apply(M, Changes, false, committed(_)),
+    reference_check(M, Changes, Expected),
+    check_changes(M, Changes, Vs),
+    assertion(Vs == Expected),
+    assertion(memberchk(violation(unknown_class, [gadget, instance_of(g1, gadget)]), Vs)),
+    assertion(memberchk(violation(disjoint_instance, [x1, tool, furniture]), Vs)),
+    kb_drop(M).
+
+test(a_disjointness_reached_through_one_class_is_found_for_each_entity) :-
+    office(M),
+    kb_apply(M, [tell(is_a(toolbox_table, table)), tell(is_a(toolbox_table, tool))],
+             false, committed(_)),
+    Changes = [tell(instance_of(a, toolbox_table)), tell(instance_of(b, toolbox_table))],
+    kb_apply(M, Changes, false, committed(_)),
+    check_changes(M, Changes, Vs),
+    reference_check(M, Changes, Vs),
+    assertion(Vs == [violation(disjoint_instance, [a, tool, furniture]),
+                     violation(disjoint_instance, [b, tool, furniture])]),
+    kb_drop(M).
+
+test(a_bad_class_name_is_refused_even_after_good_ones_in_the_same_transaction,
+     [error(domain_error(class_name, 'Bad Class'), _)]) :-
+    office(M),
+    catch(sandy:apply_checked(M, [tell(instance_of(a, table)), tell(instance_of(b, table)),
+                                  tell(instance_of(c, 'Bad Class'))], true, _),
+          E, (kb_drop(M), throw(E))).
+
+test(a_refused_bulk_transaction_leaves_nothing_behind) :-
+    office(M),
+    kb_apply(M, [tell(instance_of(a, table)), tell(instance_of(c, 'Bad Class'))], true,
+             error(value, _)),
+    assertion(\+ M:instance_of(a, _)),
+    kb_drop(M).
+
+test(class_names_are_validated_again_in_the_next_transaction) :-
+    office(M),
+    kb_apply(M, [tell(instance_of(a, table))], true, committed(_)),
+    kb_apply(M, [tell(instance_of(b, 'Table'))], true, error(value, _)),
+    kb_drop(M).
+
+test(runs_stand_for_their_changes_in_order) :-
+    sandy:runs_changes([run(tell, instance_of, 2, [a, table, b, tool]),
+                        retract(on(a, _)),
+                        run(retract, color, 2, [a, red])], Changes),
+    assertion(Changes =@= [tell(instance_of(a, table)), tell(instance_of(b, tool)),
+                           retract(on(a, _)), retract(color(a, red))]).
+
+test(a_run_whose_arguments_do_not_fill_its_arity_is_an_error) :-
+    catch(sandy:runs_changes([run(tell, on, 2, [a, b, c])], _), E, true),
+    assertion(E = error(domain_error(run_of_arity(2), [c]), _)).
+
+test(a_bulk_request_replies_with_runs_of_indices) :-
+    office(M),
+    format(string(Request),
+           "apply_runs(~q,[run(tell,instance_of,2,[a,table,b,table]),tell(instance_of(a,table)),run(tell,instance_of,2,[c,tool,d,tool,e,tool]),tell(colour(a,red))],true)",
+           [M]),
+    py(Request, Reply),
+    assertion(Reply == "committed([-(0,1),-(3,5),tell(prop(a,colour,red))])"),
+    kb_drop(M).
+
+test(compact_ranges_keep_lone_indices_and_stored_forms) :-
+    sandy:compact_ranges([0, 2, 3, 4, tell(x), 5, 7, 8], C),
+    assertion(C == [0, 2-4, tell(x), 5, 7-8]).
+
+test(a_listing_of_atoms_is_one_flat_string) :-
+    office(M),
+    kb_apply(M, [tell(instance_of(b, table)), tell(instance_of('a b', side_table)),
+                 tell(instance_of(s, screwdriver))], true, committed(_)),
+    format(string(Q), "names(~q, type_of(E, table), E)", [M]),
+    py_names(Q, Out),
+    assertion(Out == "n2\na b\nb"),
+    format(string(Q0), "names(~q, type_of(E, radio), E)", [M]),
+    py_names(Q0, Out0),
+    assertion(Out0 == "n0\n"),
+    kb_drop(M).
+
+test(a_listing_of_other_terms_or_an_error_is_the_canonical_reply) :-
+    office(M),
+    kb_apply(M, [tell(color(b, 3))], true, committed(_)),
+    format(string(Q), "names(~q, color(b, V), V)", [M]),
+    py_names(Q, Out),
+    assertion(Out == "kok([3])"),
+    format(string(Bad), "names(~q, halt, V)", [M]),
+    py_names(Bad, Error),
+    assertion(sub_string(Error, 0, _, _, "kerror(permission")),
+    kb_drop(M).
+
+:- end_tests(bulk).
