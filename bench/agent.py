@@ -19,9 +19,9 @@ from pathlib import Path
 # bench/qsr.py would shadow the qsr package: drop this folder from the import path
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
 
-from kbengine.agent import Robot  # noqa: E402
-from kbengine.runner import run_scenario  # noqa: E402
-from kbengine.scenario import load_scenario  # noqa: E402
+from kbengine.agent.robot import Robot  # noqa: E402
+from kbengine.scenario.format import load_scenario  # noqa: E402
+from kbengine.scenario.runner import run_scenario  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

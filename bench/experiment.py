@@ -40,10 +40,10 @@ def _run(label: str, params: GroundingParameters, **kw) -> dict:
 
 def _per_call() -> None:
     """Figures for the owners: one grounding at full knowledge, one KB query, one parse."""
-    from kbengine.grounding import ground
     from kbengine.kb import Var
-    from kbengine.lexicon import Lexicon
-    from kbengine.parser import parse
+    from kbengine.language.grounding import ground
+    from kbengine.language.lexicon import Lexicon
+    from kbengine.language.parser import parse
 
     layout = generate_layout(seed=1)
     commands = generate_commands(layout, seed=1)

@@ -28,12 +28,12 @@ import numpy as np  # noqa: E402
 from shapely.geometry import LineString  # noqa: E402
 
 import qsr  # noqa: E402
-from kbengine import parser  # noqa: E402
-from kbengine.grounding import ground  # noqa: E402
 from kbengine.kb import KnowledgeBase  # noqa: E402
-from kbengine.lexicon import Lexicon  # noqa: E402
-from kbengine.parser import parse  # noqa: E402
-from kbengine.terms import Change  # noqa: E402
+from kbengine.kb.terms import Change  # noqa: E402
+from kbengine.language import parser  # noqa: E402
+from kbengine.language.grounding import ground  # noqa: E402
+from kbengine.language.lexicon import Lexicon  # noqa: E402
+from kbengine.language.parser import parse  # noqa: E402
 
 COMMANDS = (
     "go to the yellow platform next to the wall",

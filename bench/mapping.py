@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 from shapely.geometry import Polygon, box
 
-from kbengine import approximation as ap
-from kbengine.events import Event, absence_event
 from kbengine.kb import KnowledgeBase
-from kbengine.mapping import process_event
-from kbengine.metric_map import load_map
-from kbengine.semantic_map import EntityGeometry, SemanticMap
-from kbengine.terms import Change
+from kbengine.kb.terms import Change
+from kbengine.semantic_map import approximation as ap
+from kbengine.semantic_map.events import Event, absence_event
+from kbengine.semantic_map.metric_map import load_map
+from kbengine.semantic_map.model import EntityGeometry, SemanticMap
+from kbengine.semantic_map.phi_ism import process_event
 
 ROOT = Path(__file__).resolve().parent.parent
 CLASSES = [("furniture", "object"), ("platform", "furniture"), ("table", "furniture"), ("tool", "object"),

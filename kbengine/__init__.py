@@ -1,7 +1,17 @@
 """kbengine: the hub of Sandy -- knowledge, language, the agent and its interfaces.
 
-Only :mod:`kbengine.kb` talks to SWI-Prolog (through pyswip); everything else goes
-through :class:`kbengine.kb.KnowledgeBase`.
+The folders are the loop of ARCHITECTURE.md: :mod:`~kbengine.kb` (the only package that
+talks to SWI-Prolog), :mod:`~kbengine.semantic_map` (SM = (R, M, P)),
+:mod:`~kbengine.language` (parsing, grounding, dialogue), :mod:`~kbengine.agent` (the robot),
+:mod:`~kbengine.scenario` (files, knowledge loader, runner), :mod:`~kbengine.app` (CLI,
+REPL, demo) and :mod:`~kbengine.experiments`.
 """
 
-__version__ = "0.1.0"
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("sandy")
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0.1.0"
+
+__all__ = ["__version__"]

@@ -8,9 +8,9 @@ Six assumptions, as in the thesis:
    :class:`~kbengine.semantic_map.SemanticMap` with the ``bbox`` approximation;
 2. an oracle that at each step picks one of the layout's instances (``instances``, 25 by
    default, in a seeded random order; the last ``left_out`` = 2 are never inserted) and
-   emits a perfect :class:`~kbengine.events.Event` -- the instance's class as label, its
+   emits a perfect :class:`~kbengine.semantic_map.events.Event` -- the instance's class as label, its
    exact footprint and front normal as M_s, its name -- that goes through the real
-   incremental mapping path, :func:`kbengine.mapping.process_event` (phi_ISM, Alg. 4:
+   incremental mapping path, :func:`kbengine.semantic_map.phi_ism.process_event` (phi_ISM, Alg. 4:
    generatePredicate, one checked KB transaction with P and P_s, M_s after the commit;
    support inference is off: a perfect predicate generator states the class only);
 3. ``commands`` (50) commands, ``ambiguity`` (95%) of them ambiguous -- resolvable only
@@ -19,7 +19,7 @@ Six assumptions, as in the thesis:
    ``oracle``), or the generated sentences go through the real parser with the lexicon
    built from the KB at that step (mode ``parser``);
 5. the qualitative spatial reasoner of Fig. 6.4 (:mod:`qsr`), switched on and off
-   (``use_qsr`` of :func:`kbengine.grounding.ground`);
+   (``use_qsr`` of :func:`kbengine.language.grounding.ground.ground`);
 6. a command counts as a success when it is GROUNDED to its *intended* referent (a
    unique but wrong referent is a failure).
 
@@ -72,9 +72,9 @@ rows (tested). The rest is the grounder itself, mostly the clarification questio
 builds for every AMBIGUOUS result without QSR.
 
 Mode ``parser``: every command of every step is parsed with the lexicon built from the
-KB at that step (:meth:`kbengine.lexicon.Lexicon.from_kb`). The Earley parse is the cost
+KB at that step (:meth:`kbengine.language.lexicon.Lexicon.from_kb`). The Earley parse is the cost
 (20 to 40 ms a sentence on this machine), so a parse is reused when the same sentence is
-tagged identically by the current lexicon (:func:`kbengine.parser.tokenize` gives the same
+tagged identically by the current lexicon (:func:`kbengine.language.parser.tokenize` gives the same
 (word, tag) sequence), it parsed cleanly (PARSED, no unknown word, no correction) -- in that
 case the parser's output is a function of that sequence alone. Anything else is parsed
 afresh.
@@ -105,7 +105,7 @@ from kbengine.experiments.layout import (
     generate_commands,
     generate_layout,
 )
-from kbengine.parser import Frame, ParseResult, ParseStatus, RefExpr, Relation
+from kbengine.language.parser import Frame, ParseResult, ParseStatus, RefExpr, Relation
 
 __all__ = [
     "MODES",
@@ -190,7 +190,7 @@ class _ParseCache:
         self.reused = 0
 
     def parse(self, text: str, lexicon: Any) -> ParseResult:
-        from kbengine.parser import parse, tokenize
+        from kbengine.language.parser import parse, tokenize
 
         if not self.enabled:
             self.parsed += 1
@@ -328,9 +328,9 @@ class _Run:
 
     def __init__(self, layout: Layout, commands: list[Command], mode: str,
                  parses: _ParseCache | None, *, kb_cache: bool = True) -> None:
-        from kbengine.kb import KnowledgeBase
-        from kbengine.mapping import MappingConfig, Recovery
-        from kbengine.semantic_map import SemanticMap
+        from kbengine.kb.engine import KnowledgeBase
+        from kbengine.semantic_map.model import SemanticMap
+        from kbengine.semantic_map.phi_ism import MappingConfig, Recovery
 
         self.layout = layout
         self.by_name = layout.by_name()
@@ -350,8 +350,8 @@ class _Run:
 
     def insert(self, name: str, time_step: int) -> None:
         """A perfect event for one instance through phi_ISM (Alg. 4)."""
-        from kbengine.events import SOURCE_ORACLE, Event
-        from kbengine.mapping import process_event
+        from kbengine.semantic_map.events import SOURCE_ORACLE, Event
+        from kbengine.semantic_map.phi_ism import process_event
 
         inst = self.by_name[name]
         event = Event(inst.cls, inst.region.geometry, SOURCE_ORACLE, float(time_step),
@@ -369,14 +369,14 @@ class _Run:
         """The commands' parses at this step (shared by both QSR settings)."""
         if self._oracle is not None:
             return self._oracle
-        from kbengine.lexicon import Lexicon
+        from kbengine.language.lexicon import Lexicon
 
         lexicon = Lexicon.from_kb(self.reader)
         return [self.parses.parse(c.text, lexicon) for c in self.commands]
 
     def score(self, parses: Sequence[ParseResult], use_qsr: bool) -> list[bool]:
         """Per command: grounded to its intended referent?"""
-        from kbengine.grounding import GroundingStatus, ground
+        from kbengine.language.grounding import GroundingStatus, ground
 
         out = []
         for command, parsed in zip(self.commands, parses):
@@ -562,7 +562,7 @@ def notes_for(summary: dict[str, Any], layout: Layout, commands: Sequence[Comman
         f"{max(abs(a - b) for a, b in zip(w, model['with_qsr'])):.3f} of it with QSR and "
         f"{max(abs(a - b) for a, b in zip(wo, model['without_qsr'])):.3f} without.")
     notes.append(
-        "Each insertion is a perfect event through kbengine.mapping.process_event (phi_ISM); "
+        "Each insertion is a perfect event through kbengine.semantic_map.phi_ism.process_event (phi_ISM); "
         "commands are grounded with learn=False so the map holds only the oracle's "
         "knowledge.")
     return notes

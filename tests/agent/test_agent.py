@@ -11,10 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from kbengine.agent import Robot
+from kbengine.agent.robot import Robot
 from kbengine.kb import Var
-from kbengine.planning_snapshot import build
-from kbengine.scenario import load_scenario
+from kbengine.scenario.format import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -33,11 +32,11 @@ def test_beliefs_and_truth_differ_at_the_start_of_the_sandy_scenario() -> None:
 def test_the_snapshot_offers_only_the_most_typical_unsearched_place() -> None:
     sandy = robot("sandy", affordances=False)
     sandy.kb.tell("instance_of", "slotted_screwdriver_1", "slotted_screwdriver")
-    facts = build(sandy).facts
+    facts = sandy.snapshot().facts
     assert ("maybe_on", "slotted_screwdriver_1", "platform_a") in facts
     assert not any(f[0] == "maybe_on" and f[2] != "platform_a" for f in facts)
     sandy.kb.tell("not_on", "slotted_screwdriver_1", "platform_a")
-    facts = build(sandy).facts
+    facts = sandy.snapshot().facts
     # subsumption: platform B stores screwdrivers, a slotted one is a screwdriver
     assert ("maybe_on", "slotted_screwdriver_1", "platform_b") in facts
     assert ("hand_empty",) in facts and ("robot_at", "robot_start") in facts
@@ -135,7 +134,7 @@ def test_a_wrong_belief_makes_the_pick_fail_and_the_robot_replans() -> None:
 
 
 def test_unseen_changes_and_waiting_alter_the_world_not_the_beliefs() -> None:
-    from kbengine.scenario import Step
+    from kbengine.scenario.format import Step
 
     sandy = robot("sandy", affordances=False)
     sandy.do_step(Step(0, "change", {"move": "sd1", "to": "platform_c"}))

@@ -8,7 +8,7 @@ flat with a table, a side table, a bed, a kitchen and a bathroom.
 
 Each :class:`ExampleCommand` gives the expected frames of the preferred reading as
 ``(frame, {role: {field: value}})`` where the fields are those of
-:meth:`kbengine.parser.RefExpr.to_json` that matter (``head``, ``name``, ``pronoun``,
+:meth:`kbengine.language.parser.RefExpr.to_json` that matter (``head``, ``name``, ``pronoun``,
 ``properties``, ``relation`` = the first relation's name, ``ground`` = its ground's head or
 name, ``antecedent`` ...), and, when ``scenario`` is set, the expected grounding: status,
 role -> entity and the learned facts (Prolog syntax). ``setup`` facts are told to the KB

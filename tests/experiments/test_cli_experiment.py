@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 
 SMALL = ["--instances", "12", "--commands", "10", "--runs", "2", "--seed", "3"]
 

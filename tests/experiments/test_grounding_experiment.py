@@ -27,7 +27,7 @@ from kbengine.experiments.layout import (
     generate_commands,
     generate_layout,
 )
-from kbengine.grounding import GroundingStatus, ground
+from kbengine.language.grounding import GroundingStatus, ground
 
 SMALL = GroundingParameters(instances=12, commands=10, runs=2, seed=3)
 

@@ -21,7 +21,7 @@ from kbengine.experiments.layout import (
     generate_layout,
     satisfying,
 )
-from kbengine.grounding import GroundingStatus, ground
+from kbengine.language.grounding import GroundingStatus, ground
 
 
 @pytest.mark.parametrize("module", [layout_module, experiment])
@@ -108,8 +108,8 @@ def test_the_real_grounder_on_the_full_map_agrees(full_kb, commands, layout):
 
 
 def test_the_parser_reads_every_generated_sentence_as_the_oracle_frame(full_kb, commands):
-    from kbengine.lexicon import Lexicon
-    from kbengine.parser import ParseStatus, parse
+    from kbengine.language.lexicon import Lexicon
+    from kbengine.language.parser import ParseStatus, parse
 
     lexicon = Lexicon.from_kb(full_kb.kb)
     for c in commands:

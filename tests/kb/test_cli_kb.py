@@ -6,7 +6,7 @@ import json
 
 import rdflib
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 from kbengine.kb import KnowledgeBase
 
 SCENARIO = """

@@ -6,11 +6,11 @@ import doctest
 
 import pytest
 
-import kbengine.kb
-import kbengine.terms
+import kbengine.kb.engine
+import kbengine.kb.terms
 
 
-@pytest.mark.parametrize("module", [kbengine.terms, kbengine.kb])
+@pytest.mark.parametrize("module", [kbengine.kb.terms, kbengine.kb.engine])
 def test_doctests(module):
     result = doctest.testmod(module)
     assert result.attempted > 0 and result.failed == 0

@@ -9,8 +9,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kbengine.errors import KBError, KBValueError
-from kbengine.kb import Change, KnowledgeBase, Text, Var
-from kbengine.terms import is_name, quote
+from kbengine.kb import Change, KnowledgeBase, Text, Var, export_rdf, import_rdf
+from kbengine.kb.terms import is_name, quote
+from kbengine.scenario.knowledge import load_knowledge
 
 HOSTILE = [
     "'", '"', "it's", "), halt, (", "'), halt, ('", '"), halt, ("', ":- halt.",
@@ -67,9 +68,9 @@ def test_hostile_string_round_trips_through_every_entry_point(hostile_kb, s, tmp
     kb3 = KnowledgeBase(tmp_path / "j")
     assert sorted(map(repr, kb3.facts())) == sorted(map(repr, kb.facts()))
     for fmt, name in [("turtle", "k.ttl"), ("rdfxml", "k.rdf")]:
-        kb.export_rdf(tmp_path / name, fmt)
+        export_rdf(kb, tmp_path / name, fmt)
         kb4 = KnowledgeBase()
-        kb4.import_rdf(tmp_path / name)
+        import_rdf(kb4, tmp_path / name)
         assert kb4.properties(s) == {"label": s, "note": Text(s)}, fmt
         assert kb4.words(s) == [(s, s)], fmt
         kb4.close()
@@ -95,7 +96,7 @@ def test_hostile_string_round_trips_through_every_entry_point(hostile_kb, s, tmp
     assert kb.retract("copy", s, Var("_")) == 1
     _alive_and_untouched(kb, 2)
     fresh = KnowledgeBase()
-    fresh.load_knowledge(
+    load_knowledge(fresh,
         {"classes": [["box", "object"]], "known": "all", "words": {s: [s]},
          "facts": [f"lexical_reference({quote(s)}, {quote(s)})", f"tag({quote(s)}, {quote(s)})"]},
         entities=[{"name": s, "class": "box", "color": s}])

@@ -11,8 +11,8 @@ import textwrap
 import pytest
 
 from kbengine.errors import KBJournalError
-from kbengine.journal import JOURNAL_FILE
 from kbengine.kb import Change, KnowledgeBase, Text
+from kbengine.kb.journal import JOURNAL_FILE
 
 
 def test_tbox_and_abox_changes_survive_a_restart(tmp_path):

@@ -7,7 +7,7 @@ import rdflib
 from rdflib.namespace import OWL, RDF, RDFS
 
 from kbengine.errors import KBConsistencyError, KBInputError
-from kbengine.kb import KnowledgeBase, Text
+from kbengine.kb import KnowledgeBase, Text, export_rdf, import_rdf
 
 NS = rdflib.Namespace("https://sandy-robot.github.io/kb#")
 
@@ -28,7 +28,7 @@ def test_round_trip_and_rdflib_reads_it(mall, tmp_path, fmt, suffix, parser):
     mall.declare_relation("manages", "person", "shop", functional=True)
     mall.tell("manages", "alice", "shop_1")
     path = tmp_path / f"kb{suffix}"
-    mall.export_rdf(path, fmt)
+    export_rdf(mall, path, fmt)
 
     graph = rdflib.Graph()
     graph.parse(path, format=parser)
@@ -42,7 +42,7 @@ def test_round_trip_and_rdflib_reads_it(mall, tmp_path, fmt, suffix, parser):
     assert [str(v) for v in graph.objects(NS.shop, RDFS.label)] == ["store"]
 
     back = KnowledgeBase()
-    back.import_rdf(path)
+    import_rdf(back, path)
     assert _facts(back) == _facts(mall)
     assert back.properties("shop_1")["name"] == Text("Bob's shop")
     back.close()
@@ -57,7 +57,7 @@ def test_import_refuses_inconsistent_rdf(tmp_path):
     kb = KnowledgeBase()
     kb.declare_disjoint("location", "person")
     with pytest.raises(KBConsistencyError, match="disjoint"):
-        kb.import_rdf(path)
+        import_rdf(kb, path)
     assert kb.instances() == []
     kb.close()
 
@@ -67,9 +67,9 @@ def test_import_of_a_broken_file_is_an_input_error(tmp_path):
     path.write_text("@prefix s: <urn:x#> .\n s:a s:b ")
     kb = KnowledgeBase()
     with pytest.raises(KBInputError):
-        kb.import_rdf(path)
+        import_rdf(kb, path)
     with pytest.raises(KBInputError, match="no such file"):
-        kb.import_rdf(tmp_path / "missing.ttl")
+        import_rdf(kb, tmp_path / "missing.ttl")
     kb.close()
 
 
@@ -83,7 +83,7 @@ def test_protege_style_ontology_classes_under_owl_thing(tmp_path):
         "m:widget a owl:Class ; rdfs:subClassOf m:gadget .\n"
         "m:w1 a owl:NamedIndividual, m:widget .\n")
     kb = KnowledgeBase()
-    kb.import_rdf(path)
+    import_rdf(kb, path)
     assert kb.subclass_of("widget", "thing")
     assert kb.type_of("w1")[:2] == ["widget", "gadget"]
     kb.close()

@@ -94,7 +94,7 @@ def test_incremental_check_finds_what_the_full_check_finds(changes):
 
 
 def Change_term(c: Change):  # noqa: N802 - mirrors kb._change_term
-    from kbengine.kb import _change_term
+    from kbengine.kb.engine import _change_term
 
     return _change_term(c)
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from kbengine.commands.understand import scenario_robot
-from kbengine.grounding import GroundingResult, ground
-from kbengine.lexicon import Lexicon
-from kbengine.parser import parse
+from kbengine.app.commands.understand import scenario_robot
+from kbengine.language.grounding import GroundingResult, ground
+from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import parse
 from tests.examples.commands import CLASSES, NAMES, SCENARIOS
 
 

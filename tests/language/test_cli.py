@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 from tests.examples.commands import SCENARIOS
 
 SANDY = str(SCENARIOS["sandy"])

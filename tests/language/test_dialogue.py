@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from kbengine.dialogue import resolve_answer
-from kbengine.grounding import GroundingStatus
+from kbengine.language.dialogue import resolve_answer
+from kbengine.language.grounding import GroundingStatus
 from tests.language.helpers import World
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from kbengine.grounding import GroundingStatus, candidate_places, format_fact
+from kbengine.language.grounding import GroundingStatus, candidate_places, format_fact
 from tests.examples.commands import EXAMPLES
 from tests.language.helpers import World
 

@@ -14,15 +14,22 @@ import numpy as np
 import pytest
 
 import qsr
-from kbengine import grounding, parser
-from kbengine.grounding import GroundingStatus, ground, make_question
 from kbengine.kb import KnowledgeBase
-from kbengine.lexicon import Lexicon
-from kbengine.parser import parse
-from kbengine.terms import Change
+from kbengine.kb.terms import Change
+from kbengine.language import parser
+from kbengine.language.grounding import (
+    GroundingStatus,
+    KBView,
+    candidates,
+    ground,
+    make_question,
+    questions,
+)
+from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import parse
 
-N_MUGS = grounding.LARGE_CLASS + 40
-N_PLATFORMS = grounding.LARGE_CLASS + 30
+N_MUGS = candidates.LARGE_CLASS + 40
+N_PLATFORMS = candidates.LARGE_CLASS + 30
 N_TABLES = 30
 N_DOORS = 8
 SIDE = 30.0
@@ -92,20 +99,20 @@ COMMANDS = (
 def test_counting_a_large_class_instead_of_listing_it_changes_nothing(world, monkeypatch,
                                                                      text, use_qsr):
     fast = _ground(world, text, use_qsr=use_qsr)
-    monkeypatch.setattr(grounding._Grounder, "_none_known", lambda self, expr, fi: None)
+    monkeypatch.setattr(candidates.Grounder, "_none_known", lambda self, expr, fi: None)
     assert _ground(world, text, use_qsr=use_qsr) == fast
 
 
 @pytest.mark.parametrize("text", COMMANDS)
 def test_batched_and_joined_queries_change_nothing(world, monkeypatch, text):
     fast = _ground(world, text)
-    monkeypatch.setattr(grounding._View, "prefetch_related", lambda self, rel, grounds: None)
-    monkeypatch.setattr(grounding._View, "prefetch_props", lambda self, entities: None)
-    monkeypatch.setattr(grounding._View, "note_seed_goal", lambda self, names, goal: None)
-    monkeypatch.setattr(grounding, "_locations_of",
-                        lambda view, es: {e: grounding._location(view, e) for e in es})
-    monkeypatch.setattr(grounding._View, "prefetch_locations", lambda self, entities: None)
-    monkeypatch.setattr(grounding._View, "location_of",
+    monkeypatch.setattr(KBView, "prefetch_related", lambda self, rel, grounds: None)
+    monkeypatch.setattr(KBView, "prefetch_props", lambda self, entities: None)
+    monkeypatch.setattr(KBView, "note_seed_goal", lambda self, names, goal: None)
+    monkeypatch.setattr(questions, "locations_of",
+                        lambda view, es: {e: questions.location(view, e) for e in es})
+    monkeypatch.setattr(KBView, "prefetch_locations", lambda self, entities: None)
+    monkeypatch.setattr(KBView, "location_of",
                         lambda self, e: self.locations().get(e, []))
     assert _ground(world, text) == fast
 
@@ -118,8 +125,8 @@ def test_the_large_class_note_counts_the_class(world):
 
 def test_a_new_name_skips_every_known_and_mapped_name(world):
     kb, geometry, _ = world
-    view = grounding._View(kb)
-    g = grounding._Grounder(view, geometry, speaker="dan", robot="robot", use_qsr=True,
+    view = KBView(kb)
+    g = candidates.Grounder(view, geometry, speaker="dan", robot="robot", use_qsr=True,
                             pointed=None, context={}, fixed={})
     # mug_1 ... mug_{N-1} exist (mug_5 in the KB only): the first free one is mug_N
     assert g.new_name("mug") == f"mug_{N_MUGS}"

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from kbengine.lexicon import Lexicon, plural
-from kbengine.parser import ParseStatus, grammar_words, parse, parse_answer
+from kbengine.language.lexicon import Lexicon, plural
+from kbengine.language.parser import ParseStatus, grammar_words, parse, parse_answer
 from tests.examples.commands import EXAMPLES, expr_matches
 from tests.language.helpers import parse_lexicon
 

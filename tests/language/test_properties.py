@@ -5,9 +5,9 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from kbengine.grounding import GroundingStatus, ground
 from kbengine.kb import KnowledgeBase
-from kbengine.parser import ParseStatus, parse
+from kbengine.language.grounding import GroundingStatus, ground
+from kbengine.language.parser import ParseStatus, parse
 from tests.examples.commands import EXAMPLES
 from tests.language.helpers import parse_lexicon
 
@@ -42,7 +42,7 @@ _TEMPLATES = ("go to the {c}", "take the {c}", "bring me the {c}", "put the hamm
 @given(n=st.integers(2, 6), template=st.sampled_from(_TEMPLATES), qsr=st.booleans(),
        cls=st.sampled_from(["platform", "box", "table"]))
 def test_an_ambiguous_reference_is_never_silently_grounded(n, template, qsr, cls):
-    from kbengine.lexicon import Lexicon
+    from kbengine.language.lexicon import Lexicon
 
     kb = KnowledgeBase()
     kb.apply([kb.parse_fact(f) for f in (

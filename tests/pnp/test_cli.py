@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 
 DATA = Path(__file__).parent / "data"
 

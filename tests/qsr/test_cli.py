@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 from tests.qsr.conftest import GOLDEN
 
 SCENE = {

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from kbengine.kb import KnowledgeBase
-from kbengine.metric_map import OCCUPIED, MetricMap
+from kbengine.semantic_map.metric_map import OCCUPIED, MetricMap
 
 #: [child, parent] pairs of the scenario spec's example knowledge plus a container.
 CLASSES = [

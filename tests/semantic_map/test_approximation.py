@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from shapely.geometry import Point, Polygon, box
 
-from kbengine import approximation as ap
 from kbengine.errors import KBInputError, KBValueError
-from kbengine.metric_map import OCCUPIED, MetricMap, load_map
+from kbengine.semantic_map import approximation as ap
+from kbengine.semantic_map.metric_map import OCCUPIED, MetricMap, load_map
 
 DATA = Path(__file__).parent / "data"
 

@@ -7,10 +7,10 @@ from pathlib import Path
 
 from shapely.geometry import box
 
-from kbengine.cli import main
-from kbengine.events import Event
-from kbengine.mapping import process_event
-from kbengine.semantic_map import SemanticMap
+from kbengine.app.cli import main
+from kbengine.semantic_map.events import Event
+from kbengine.semantic_map.model import SemanticMap
+from kbengine.semantic_map.phi_ism import process_event
 from tests.semantic_map.conftest import make_kb, make_metric
 
 DATA = Path(__file__).parent / "data"

@@ -7,11 +7,11 @@ import math
 import pytest
 from shapely.geometry import LineString, Point, box
 
-from kbengine.compare import compare, element_distance, element_kind, geometric_delta
 from kbengine.errors import KBInputError
-from kbengine.events import Event
-from kbengine.mapping import process_event
-from kbengine.semantic_map import SemanticMap
+from kbengine.semantic_map.compare import compare, element_distance, element_kind, geometric_delta
+from kbengine.semantic_map.events import Event
+from kbengine.semantic_map.model import SemanticMap
+from kbengine.semantic_map.phi_ism import process_event
 from tests.semantic_map.conftest import make_kb, make_metric
 
 

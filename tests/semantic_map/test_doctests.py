@@ -7,8 +7,9 @@ import importlib
 
 import pytest
 
-MODULES = ["kbengine.frames", "kbengine.metric_map", "kbengine.approximation", "kbengine.semantic_map",
-           "kbengine.compare", "kbengine.events", "kbengine.mapping"]
+MODULES = ["kbengine.semantic_map.frames", "kbengine.semantic_map.metric_map", "kbengine.semantic_map.approximation", "kbengine.semantic_map.model",
+           "kbengine.semantic_map.compare", "kbengine.semantic_map.events", "kbengine.semantic_map.labels", "kbengine.semantic_map.facts",
+           "kbengine.semantic_map.phi_ism"]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -9,7 +9,7 @@ import pytest
 from shapely.geometry import Point, box
 
 from kbengine.errors import KBInputError
-from kbengine.events import (
+from kbengine.semantic_map.events import (
     SOURCE_RECOGNITION,
     SOURCE_SPEECH_POINTING,
     Event,
@@ -22,7 +22,7 @@ from kbengine.events import (
     speech_label,
     speech_pointing_event,
 )
-from kbengine.semantic_map import SemanticMap
+from kbengine.semantic_map.model import SemanticMap
 
 
 @pytest.mark.parametrize(
@@ -95,7 +95,7 @@ def test_a_bad_event_line_names_the_line(tmp_path):
 
 
 def test_footprint_follows_the_heading():
-    from kbengine.events import footprint
+    from kbengine.semantic_map.events import footprint
 
     assert footprint((0, 0), (1.2, 0.6), -90.0).bounds == pytest.approx((-0.6, -0.3, 0.6, 0.3))
     assert footprint((0, 0), (1.2, 0.6), 0.0).bounds == pytest.approx((-0.3, -0.6, 0.3, 0.6))

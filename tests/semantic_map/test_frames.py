@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from shapely.geometry import box
 
 from kbengine.errors import KBValueError
-from kbengine.frames import FrameTree, Transform2D
+from kbengine.semantic_map.frames import FrameTree, Transform2D
 
 finite = st.floats(-100, 100, allow_nan=False)
 transforms = st.builds(Transform2D, finite, finite, st.floats(-360, 360, allow_nan=False))

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from shapely.geometry import Point, box
 
-from kbengine.events import Event, absence_event, speech_pointing_event
-from kbengine.frames import Transform2D
 from kbengine.kb import Var
-from kbengine.mapping import (
+from kbengine.semantic_map import (
     MappingConfig,
     MappingStatus,
     Perception,
@@ -18,7 +16,9 @@ from kbengine.mapping import (
     process_event,
     singular_forms,
 )
-from kbengine.semantic_map import SemanticMap
+from kbengine.semantic_map.events import Event, absence_event, speech_pointing_event
+from kbengine.semantic_map.frames import Transform2D
+from kbengine.semantic_map.model import SemanticMap
 
 DISCARD = MappingConfig(recovery=Recovery.DISCARD)
 
@@ -246,8 +246,8 @@ def test_disjoint_classes_make_an_event_inconsistent(kb, metric):
 
 
 def test_a_session_with_perceptions_replays_to_the_same_map(kb, metric, tmp_path):
-    from kbengine.events import EventLog, read_log
-    from kbengine.mapping import replay
+    from kbengine.semantic_map.events import EventLog, read_log
+    from kbengine.semantic_map.phi_ism import replay
     from tests.semantic_map.conftest import make_kb, make_metric
 
     sm = SemanticMap(kb, metric)

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from kbengine.errors import KBInputError
-from kbengine.metric_map import (
+from kbengine.semantic_map.metric_map import (
     FREE,
     OCCUPIED,
     UNKNOWN,

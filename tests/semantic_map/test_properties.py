@@ -6,9 +6,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import box
 
-from kbengine.events import Event, EventLog, absence_event, read_events
 from kbengine.kb import Var
-from kbengine.mapping import (
+from kbengine.semantic_map import (
     MappingConfig,
     MappingStatus,
     Recovery,
@@ -17,7 +16,8 @@ from kbengine.mapping import (
     process_event,
     replay,
 )
-from kbengine.semantic_map import SemanticMap
+from kbengine.semantic_map.events import Event, EventLog, absence_event, read_events
+from kbengine.semantic_map.model import SemanticMap
 from tests.semantic_map.conftest import make_kb, make_metric
 
 LABELS = [

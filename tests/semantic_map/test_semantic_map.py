@@ -9,12 +9,12 @@ import pytest
 from shapely.geometry import Point, box
 
 from kbengine.errors import KBInputError, KBValueError
-from kbengine.events import Event
-from kbengine.frames import Transform2D
 from kbengine.kb import KnowledgeBase, Var
-from kbengine.mapping import process_event
-from kbengine.metric_map import load_map
-from kbengine.semantic_map import SemanticMap, fact_text
+from kbengine.semantic_map.events import Event
+from kbengine.semantic_map.frames import Transform2D
+from kbengine.semantic_map.metric_map import load_map
+from kbengine.semantic_map.model import SemanticMap, fact_text
+from kbengine.semantic_map.phi_ism import process_event
 
 
 def populated(kb, metric) -> SemanticMap:
@@ -104,13 +104,13 @@ def test_fact_text_quotes_what_is_not_a_name():
 
 
 def test_reapproximating_after_the_map_changed_rewrites_the_cells(kb, metric):
-    from kbengine.metric_map import OCCUPIED
+    from kbengine.semantic_map.metric_map import OCCUPIED
 
     sm = SemanticMap(kb, metric)
     process_event(sm, Event("box", box(3.0, 2.0, 3.3, 2.3), "test", 0.0, entity="box_a"))
     new = metric.data.copy()
     new[:, 62:64] = OCCUPIED  # a new wall at x = 3.1 m cuts the A-Grid there
-    from kbengine.metric_map import MetricMap
+    from kbengine.semantic_map.metric_map import MetricMap
 
     assert sm.set_metric(MetricMap(new, metric.resolution, metric.origin)).committed
     cells = [tuple(b["C"]) for b in kb.ask("in_cell", "box_a", Var("C"))]

@@ -1,0 +1,214 @@
+"""The robot's actions as the Petri Net Plan executor runs them (thesis 6.2.2): KB-backed
+actions over the simulated world, the pose of a region goal, and searching a place."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sim2d
+from kbengine.agent.base import RobotBase
+from kbengine.kb.terms import Var
+
+__all__ = ["KBAction", "RegionPose", "SearchAction"]
+
+
+class KBAction:
+    """A situated sim2d action whose effects and failures flow back into the KB.
+
+    The sim2d action is made lazily at ``start`` so that a placeholder identified by an
+    earlier search is already bound to the entity it turned out to be. A placeholder the
+    action needs but nobody has seen yet (the box a command said stands on platform A) is
+    resolved first: the robot goes to where it is believed to be and looks for it.
+    """
+
+    def __init__(self, robot: RobotBase, name: str, args: tuple[str, ...]) -> None:
+        self.robot = robot
+        self.name = f"{name}({', '.join(args)})"
+        self.action_name = name
+        self.args = args
+        self.inner: Any = None
+        self.resolving: str | None = None
+        self.failure_reason: str | None = None
+        self.found: str | None = None
+        self.started = False
+        self.approached = False
+        self.notes: set[str] = set()
+
+    def _resolved(self) -> tuple[str, ...]:
+        return tuple(self.robot.alias.get(a, a) for a in self.args)
+
+    def _unseen(self) -> str | None:
+        """The first argument that must be seen before acting and has not been."""
+        args = self._resolved()
+        needed = args[1:] if self.action_name == "search" else args
+        for arg in needed:
+            if not self.robot.world.has(arg) and arg != "robot_start":
+                return arg
+        return None
+
+    def start(self) -> None:
+        self._next()
+
+    def _next(self) -> Any:
+        """Start the resolution of the next unseen placeholder, or the action itself."""
+        unseen = self._unseen()
+        if unseen is not None:
+            support = self.robot.beliefs.support_of(unseen)
+            if support is None or not self.robot.world.has(support):
+                self.inner = None
+                self.failure_reason = f"I do not know where {unseen} is"
+                return sim2d.ActionStatus.FAILED
+            self.resolving = unseen
+            self.robot.narrate(f"Sandy goes to {support} to find {unseen}")
+            self.inner = sim2d.make_action(self.robot.world, "goto", (support,),
+                                           affordances=self.robot.affordances)
+            self.inner.start()
+            return sim2d.ActionStatus.RUNNING
+        self.resolving = None
+        args = self._resolved()
+        world = self.robot.world
+        if self.action_name in ("pick", "take_out") and not self.approached \
+                and world.has(args[0]) and world.has(args[1]) \
+                and world.holds(f"{'on' if self.action_name == 'pick' else 'in'}({args[0]}, {args[1]})") \
+                and world.holds(f"near(robot, {args[1]})") \
+                and not world.holds(f"near(robot, {args[0]})"):
+            # (only when the object is there, in sight on the support the robot stands at;
+            # elsewhere the manipulation fails honestly and the robot revises its beliefs)
+            # the support is big (a table): step up to the object itself, at its afforded pose
+            self.approached = True
+            self.resolving = ""
+            self.inner = sim2d.make_action(self.robot.world, "goto", (args[0],),
+                                           affordances=self.robot.affordances)
+            self.inner.start()
+            return sim2d.ActionStatus.RUNNING
+        self.robot.on_action_start(self.action_name, args)
+        if self.action_name == "search":
+            self.inner = SearchAction(self.robot, *args)
+        else:
+            affordances = self.robot.affordances
+            if self.action_name == "goto" and args[0] in self.robot._regions:
+                affordances = RegionPose(self.robot._regions[args[0]], affordances)
+            self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
+                                           affordances=affordances)
+        self.inner.start()
+        self.started = True
+        return sim2d.ActionStatus.RUNNING
+
+    def step(self, dt: float) -> Any:
+        if self.inner is None:
+            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason or "failed")
+            return sim2d.ActionStatus.FAILED
+        status = self.inner.step(dt)
+        name = status.name if hasattr(status, "name") else str(status).upper()
+        if self.resolving is not None:
+            if name == "FAILED":
+                self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
+                self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason)
+                return status
+            if name == "SUCCEEDED" and self.resolving == "":  # stood up to the object
+                return self._next()
+            if name == "SUCCEEDED":
+                placeholder = self.resolving
+                support = self.robot.beliefs.support_of(placeholder) or ""
+                found = self.robot._look_for(placeholder, support)
+                if found is None:
+                    self.failure_reason = f"no {placeholder} seen at {support}"
+                    self.robot.on_action_failure("search", (placeholder, support), self.failure_reason)
+                    return sim2d.ActionStatus.FAILED
+                self.robot._identify(placeholder, found, support)
+                return self._next()
+            return status
+        if name == "RUNNING":
+            self.robot.on_action_running(self.action_name, self._resolved(), self.notes)
+        elif name == "SUCCEEDED":
+            self.found = getattr(self.inner, "found", None)
+            self.robot.on_action_success(self.action_name, self._resolved(), self)
+        elif name == "FAILED":
+            self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
+            kind = getattr(getattr(self.inner, "failure", None), "value", None)
+            self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason,
+                                         kind=kind)
+        return status
+
+    def interrupt(self) -> None:
+        if self.inner is not None:
+            self.inner.interrupt()
+
+    def resume(self) -> None:
+        if self.inner is not None:
+            self.inner.resume()
+
+
+class RegionPose:
+    """Goal poses for "go to the left of the table": a pose in the region the relation names.
+
+    Directions are intrinsic (thesis Fig. 6.4): against the ground's front normal, left
+    being the ground's own left. The pose stands clear of the footprint and faces the
+    ground; other actions keep the learned affordances (``fallback``).
+    """
+
+    OFFSETS = {"left_of": 90.0, "right_of": -90.0, "behind": 180.0, "in_front_of": 0.0}
+    CLEARANCE = 0.55
+
+    def __init__(self, relation: str, fallback: Any) -> None:
+        self.relation = relation
+        self.fallback = fallback
+
+    def best_pose(self, world: Any, action: str, args: tuple[str, ...]) -> tuple[float, float, float] | None:
+        import math
+
+        if action != "goto" or self.relation not in self.OFFSETS or not world.has(args[0]):
+            return self.fallback.best_pose(world, action, args) if self.fallback else None
+        footprint = world.footprint(args[0])
+        heading = world.front_heading(args[0]) or 0.0
+        bearing = math.radians(heading + self.OFFSETS[self.relation])
+        cx, cy = footprint.centroid.x, footprint.centroid.y
+        ux, uy = math.cos(bearing), math.sin(bearing)
+        # the footprint's half extent along the bearing, then the clearance
+        half = max((px - cx) * ux + (py - cy) * uy for px, py in footprint.exterior.coords)
+        x, y = cx + (half + self.CLEARANCE) * ux, cy + (half + self.CLEARANCE) * uy
+        facing = math.degrees(math.atan2(cy - y, cx - x))
+        return (x, y, facing)
+
+
+class SearchAction:
+    """search(Object, Place): look at the place for the object or for any of its class.
+
+    A placeholder (an object of a known class not yet seen) is matched by class with
+    subsumption against the camera's recognitions on or in the place; a known object by
+    its identity. Fails honestly when nothing fitting is seen.
+    """
+
+    LOOK_TIME = 2.0
+
+    def __init__(self, robot: RobotBase, obj: str, place: str) -> None:
+        self.robot = robot
+        self.obj = obj
+        self.place = place
+        self.elapsed = 0.0
+        self.found: str | None = None
+        self.failure_reason: str | None = None
+        self.interrupted = False
+
+    def start(self) -> None:
+        self.elapsed = 0.0
+
+    def step(self, dt: float) -> Any:
+        if self.interrupted:
+            return sim2d.ActionStatus.RUNNING
+        self.elapsed += dt
+        if self.elapsed < self.LOOK_TIME:
+            return sim2d.ActionStatus.RUNNING
+        self.found = self.robot._look_for(self.obj, self.place)
+        if self.found is not None:
+            return sim2d.ActionStatus.SUCCEEDED
+        row = self.robot.kb.ask_one("instance_of", self.obj, Var("C"))
+        what = str(row["C"]) if row else self.obj
+        self.failure_reason = f"no {what.replace('_', ' ')} seen at {self.place}"
+        return sim2d.ActionStatus.FAILED
+
+    def interrupt(self) -> None:
+        self.interrupted = True
+
+    def resume(self) -> None:
+        self.interrupted = False

@@ -1,0 +1,251 @@
+"""Execution and monitoring (thesis 2.3, 6.2.2, Alg. 1): plan, compile to a Petri Net Plan,
+run it in the world, check preconditions and effects on the beliefs, replan on failure."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import planner
+import planner.pnp as pnp
+from kbengine.agent.actions import KBAction
+from kbengine.agent.base import TICK, RobotBase, fmt_fact
+from kbengine.agent.goals import drop_implied
+from kbengine.agent.outcomes import CommandOutcome
+from kbengine.errors import KBError
+from kbengine.kb.terms import Var
+
+__all__ = ["Execution"]
+
+#: The most plans tried for one command before giving up (the first plan plus replans).
+MAX_PLANS = 8
+#: Simulated seconds one command may take before the robot gives up.
+COMMAND_TIME_LIMIT = 600.0
+#: Where an action leaves its object: (relation, holder); holder None = the action's second
+#: argument (the support, container or person), "robot" = in the robot's gripper.
+ACTION_EFFECTS: dict[str, tuple[str, str | None]] = {
+    "pick": ("held_by", "robot"),
+    "take_out": ("held_by", "robot"),
+    "receive": ("held_by", "robot"),
+    "place": ("on", None),
+    "put_in": ("in", None),
+    "handover": ("held_by", None),
+}
+
+
+
+class Execution(RobotBase):
+    """The robot's execution (a part of :class:`kbengine.agent.Robot`)."""
+
+    #: Failures that mean the object is not where it was believed (others -- blocked, not
+    #: near, hand full -- say nothing about where it is).
+    ABSENCE_FAILURES = (None, "object_missing", "not_found")
+
+    def execute(self, result: Any, frames: Sequence[Any], speaker: str | None) -> CommandOutcome:
+        """Plan the grounded command and run its Petri Net Plan in the world, replanning on failure."""
+        roles = dict(result.roles)
+        hypothetical = dict(getattr(result, "hypothetical", {}) or {})
+        self._introduce_hypotheticals(hypothetical)
+        # "move to the left of the table": the goal is a region around a ground entity
+        self._regions = {ground: relation for relation, ground in (getattr(result, "regions", {}) or {}).values()}
+        self._followed = set()
+        goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
+        if not goals_by_frame:
+            reply = "I understood, but I do not know how to do that."
+            return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
+        first_plan: list[str] = []
+        failures: list[str] = []
+        deadline = self.world.time + COMMAND_TIME_LIMIT
+        for goals in goals_by_frame:
+            status, plan_strings, fails = self._achieve(goals, hypothetical, speaker, deadline)
+            first_plan = first_plan or plan_strings
+            failures += fails
+            if status != "done":
+                grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+                reply = "I could not do it: " + (fails[-1] if fails else "no plan")
+                self.narrate(f"Sandy: {reply}")
+                return CommandOutcome("failed", reply, grounded=grounded, plan=first_plan, failures=failures)
+        grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+        reply = "Done."
+        self.narrate("Sandy: done.")
+        return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+
+    def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
+                 speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
+        first: list[str] = []
+        failures: list[str] = []
+        for attempt in range(MAX_PLANS):
+            goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
+            if all(self._goal_believed(g) for g in goals):
+                return "done", first, failures
+            snapshot = self.snapshot()
+            self.last_snapshot, self.last_goals = snapshot, list(goals)
+            result = planner.solve(snapshot, goals, timeout=20.0)
+            status = result.status.name.lower() if hasattr(result.status, "name") else str(result.status)
+            if status != "solved":
+                failures.append(f"no plan for {', '.join(fmt_fact(g) for g in goals)}: "
+                                f"{status}{' (' + result.reason + ')' if result.reason else ''}")
+                self.narrate(f"Sandy finds no plan: {failures[-1]}")
+                return "failed", first, failures
+            plan_strings = [planner.format_action(a) for a in result.actions]
+            self.plans.append(plan_strings)
+            first = first or plan_strings
+            self.narrate(f"Sandy plans ({result.planner}, {result.time_s * 1000:.0f} ms): "
+                         + "; ".join(plan_strings))
+            self.trace.write("plan", self.world.time, attempt=attempt, actions=plan_strings,
+                             planner=result.planner)
+            net = pnp.compile_plan(plan_strings, pnp.default_rules())
+            self.last_net = net
+            outcome, failure = self._run_net(net, speaker, deadline)
+            if outcome == "goal":
+                current = [tuple(self.alias.get(a, a) for a in g) for g in goals]
+                missing = [g for g in current if not self._goal_believed(g)]
+                if not missing:
+                    return "done", first, failures
+                if plan_strings in self.plans[:-1]:  # the same plan again would end the same way
+                    failures.append("the plan ran to its end but "
+                                    + ", ".join(self._describe_goal(g) for g in missing) + " does not hold")
+                    return "failed", first, failures
+                continue
+            failures.append(failure or outcome)
+            if self.world.time >= deadline:
+                return "failed", first, failures
+            self.narrate(f"Sandy replans from what it knows now ({failure})")
+        return "failed", first, failures + ["too many replans"]
+
+    def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
+        self._failure: str | None = None
+        self._speaker = speaker
+        executor = pnp.Executor(net, self._make_action, self._condition,
+                                precondition=self._precondition, effect=self._effect)
+        try:
+            while True:
+                status = executor.tick(TICK)
+                name = status.name.lower() if hasattr(status, "name") else str(status)
+                if name in ("goal", "fail", "stuck", "timeout", "interrupted"):
+                    self.trace.write("net", self.world.time, status=name)
+                    return name, self._failure
+                self.world.step(TICK)
+                if self.world.time >= deadline:
+                    executor.interrupt()
+                    return "timeout", "the command took too long"
+        except KeyboardInterrupt:  # Ctrl-C in the console: stop the plan, keep the beliefs
+            executor.interrupt()
+            self.world.stop_robot()
+            self.trace.write("net", self.world.time, status="interrupted")
+            self.narrate("Sandy stops: the plan was interrupted")
+            raise
+
+    def _call(self, call: str) -> tuple[str, tuple[str, ...]]:
+        name, args = planner.parse_action(call)
+        return name, tuple(self.alias.get(a, a) for a in args)
+
+    def _precondition(self, call: str) -> bool:
+        """Monitoring (thesis 2.3, Alg. 1): does the KB still support starting ``call``?
+
+        A belief the plan relied on that no longer holds (the object is no longer believed
+        on its support, the hand is not holding what is to be placed) stops the net with a
+        precondition failure, and the robot replans from what it believes now.
+        """
+        name, args = self._call(call)
+        kb = self.kb
+        ok = True
+        if name == "pick":
+            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or not self.world.has(args[0])
+        elif name == "take_out":
+            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or not self.world.has(args[0])
+        elif name in ("place", "put_in", "handover"):
+            ok = kb.holds("held_by", args[0], "robot")
+        elif name == "receive":
+            ok = kb.holds("held_by", *args)
+        if not ok:
+            self._failure = f"{call}: the KB no longer supports it"
+            self.narrate(f"Sandy notices that {call} is no longer supported by what it believes")
+        return ok
+
+    def _effect(self, call: str) -> bool:
+        """Monitoring: after ``call`` ended, do its effects show (gripper, position)?"""
+        name, args = self._call(call)
+        world = self.world
+        if name == "goto":
+            ok = world.holds(f"near(robot, {args[0]})") if world.has(args[0]) else True
+        elif name in ("pick", "take_out", "receive"):
+            ok = world.holds(f"holding(robot, {args[0]})")
+        elif name in ("place", "put_in", "handover"):
+            ok = not world.holds(f"holding(robot, {args[0]})")
+        else:
+            ok = True
+        if not ok:
+            self._failure = f"{call}: its effects do not show"
+            self.narrate(f"Sandy notices that {call} did not have its effect")
+        return ok
+
+    def _condition(self, atom: str) -> bool:
+        try:
+            return bool(self.kb.ask_text(atom))
+        except KBError:
+            return False
+
+    def _make_action(self, name: str, args: tuple[str, ...]) -> Any:
+        return KBAction(self, name, tuple(args))
+
+    def on_action_start(self, name: str, args: tuple[str, ...]) -> None:
+        detail = ""
+        if self.affordances is not None and name in ("goto", "handover", "receive", "follow"):
+            try:
+                pose = self.affordances.best_pose(self.world, name, args)
+            except Exception:  # an affordance that cannot be evaluated: the action's default pose
+                pose = None
+            if pose is not None:
+                detail = f" -- the afforded pose is ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.0f}°)"
+        self.narrate(f"Sandy starts {name}({', '.join(args)}){detail}")
+        self.trace.write("action", self.world.time, event="start", action=name, args=list(args))
+
+    def on_action_running(self, name: str, args: tuple[str, ...], notes: set[str]) -> None:
+        """Narrate what a running action waits for (once per action)."""
+        if name in ("handover", "receive") and len(args) == 2:
+            person = args[1]
+            if person in self.world.people and not self.world.people[person].attention \
+                    and self.world.holds(f"near(robot, {person})") and "attention" not in notes:
+                notes.add("attention")
+                front = "in front of" if self.world.in_front_of("robot", person) else "beside"
+                self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")
+
+    def on_action_success(self, name: str, args: tuple[str, ...], action: Any) -> None:
+        """Effects of a finished action enter the KB in one transaction."""
+        kb = self.kb
+        self.trace.write("action", self.world.time, event="end", action=name, args=list(args))
+        if name == "search":
+            obj, place = args
+            found = getattr(action, "found", None) or obj
+            self._identify(obj, found, place)
+            return
+        if name == "follow":
+            self._followed.add(args[0])
+        effect = ACTION_EFFECTS.get(name)
+        if effect is not None:
+            obj, other = args
+            relation, holder = effect
+            changes = [("retract", pred, (obj, row["S"]))
+                       for pred in ("on", "in", "held_by", "maybe_on", "maybe_in")
+                       for row in kb.ask(pred, obj, Var("S"))]
+            changes.append(("tell", relation, (obj, other if holder is None else holder)))
+            self._commit(changes, f"record the effect of {name}({', '.join(args)})")
+        self.narrate(f"Sandy finished {name}({', '.join(args)})")
+
+    def on_action_failure(self, name: str, args: tuple[str, ...], reason: str, *,
+                          kind: str | None = None) -> None:
+        """A failed action teaches the robot something: absent objects are recorded."""
+        self._failure = f"{name}({', '.join(args)}) failed: {reason}"
+        self.narrate(f"Sandy: {self._failure}")
+        self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
+        if name in ("search", "pick", "take_out") and kind in self.ABSENCE_FAILURES:
+            obj, place = args
+            relation = "not_in" if (name == "take_out" or self.beliefs.is_container(place)) else "not_on"
+            with self.kb.transaction() as tx:
+                for pred in ("on", "in", "maybe_on", "maybe_in"):
+                    if self.kb.holds(pred, obj, place):
+                        tx.retract(pred, obj, place)
+                tx.tell(relation, obj, place)
+            self.narrate(f"Sandy revises its beliefs: {relation}({obj}, {place})")
+

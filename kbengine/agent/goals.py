@@ -1,0 +1,132 @@
+"""Goals (thesis 6.2.2): the planning goal of each grounded frame, hypothetical objects
+introduced as placeholders, and whether a goal is believed achieved."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import qsr
+from kbengine.agent.base import RobotBase, fmt_fact
+from kbengine.kb.terms import Var
+
+__all__ = ["Goals", "drop_implied"]
+
+
+class Goals(RobotBase):
+    """The robot's goals (a part of :class:`kbengine.agent.Robot`)."""
+
+    def _goals_of_result(self, result: Any, frames: Sequence[Any], speaker: str | None) -> list[list[tuple[str, ...]]]:
+        """One goal list per grounded frame (a coordinated command has several)."""
+        grounded_frames = list(getattr(result, "frames", []) or [])
+        goals = []
+        for frame in grounded_frames or frames:
+            roles = dict(frame.roles) if grounded_frames else dict(result.roles)
+            groups = dict(getattr(frame, "groups", {}) or {}) if grounded_frames else {}
+            members = groups.get("Theme") or []
+            if len(members) > 1:  # "the bottles": the same goal for each of them
+                frame_goals = []
+                for member in members:
+                    frame_goals += self.goals_for(frame, {**roles, "Theme": member}, speaker)
+                goals.append(frame_goals)
+            else:
+                goals.append(self.goals_for(frame, roles, speaker))
+        return [g for g in goals if g]
+
+    def _introduce_hypotheticals(self, hypothetical: Mapping[str, str]) -> None:
+        """An object of a known class the robot has not seen yet enters the KB as a placeholder."""
+        for name, cls in hypothetical.items():
+            if not self.kb.holds("instance_of", name, Var("C")):
+                with self.kb.transaction() as tx:
+                    tx.tell("instance_of", name, cls)
+                self.narrate(f"Sandy believes there is a {cls.replace('_', ' ')} ({name}) somewhere")
+
+    def goals_for(self, frame: Any, roles: Mapping[str, str], speaker: str | None) -> list[tuple[str, ...]]:
+        """The planning goal of one grounded frame (the frame's name decides the goal's shape)."""
+        name = getattr(frame, "frame", None) or getattr(frame, "name", None) if frame is not None else None
+        frame_roles = dict(roles)
+        if frame is not None and hasattr(frame, "elements"):
+            # a coordinated command grounds each frame's roles under "Frame.Role" or plain "Role"
+            for role in frame.elements:
+                key = f"{name}.{role}"
+                if key in roles:
+                    frame_roles[role] = roles[key]
+        theme = frame_roles.get("Theme")
+        goal = frame_roles.get("Goal")
+        person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
+        if name in ("Bringing", "Giving"):
+            if goal and self._is_area(goal):  # "take it to the bathroom": carry it there
+                return [("holding", theme), ("robot_at", goal)] if theme else []
+            if goal and goal not in self.world.people and goal != speaker:
+                return [self._placement_goal(theme, goal)] if theme else []
+            target = person or goal or speaker
+            return [("held_by", theme, target)] if theme and target else []
+        if name == "Placing":
+            if not (theme and goal):
+                return []
+            if self._is_area(goal):
+                return [("holding", theme), ("robot_at", goal)]
+            return [self._placement_goal(theme, goal)]
+        if name == "Taking":
+            return [("holding", theme)] if theme else []
+        if name == "Motion":
+            target = goal or frame_roles.get("Ground")
+            return [("robot_at", target)] if target else []
+        if name == "Cotheme":
+            target = frame_roles.get("Cotheme") or speaker
+            return [("followed", target)] if target else []
+        if name in ("Locating", "Inspecting"):
+            sought = frame_roles.get("Sought_entity") or theme
+            if not sought:
+                return []
+            where = frame_roles.get("Location") or frame_roles.get("Ground")
+            return [("robot_at", where)] if where else [("holding", sought)]
+        if name is None and theme:
+            return [("holding", theme)]
+        return []
+
+    def _placement_goal(self, theme: str, goal: str) -> tuple[str, ...]:
+        if self.beliefs.is_container(goal):
+            return ("in", theme, goal)
+        return ("on", theme, goal)
+
+    def _is_area(self, name: str) -> bool:
+        """A room or area (a location): things are brought *into* it, not put on it."""
+        types = set(self.kb.type_of(name))
+        return bool(types & {"location", "room", "area"}) and "object" not in types
+
+    def _describe_goal(self, goal: tuple[str, ...]) -> str:
+        if goal[0] == "robot_at" and goal[1] in self._regions:
+            return f"robot {self._regions[goal[1]]}({goal[1]})"
+        return fmt_fact(goal)
+
+    def _goal_believed(self, goal: tuple[str, ...]) -> bool:
+        pred, *args = goal
+        if pred == "holding":
+            return self.kb.holds("held_by", args[0], "robot")
+        if pred == "robot_at":
+            if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
+                return self.world.holds(f"in_front_of(robot, {args[0]})")
+            if args[0] in self._regions:
+                ground = self._true_region(args[0])
+                return ground is not None and qsr.evaluate(
+                    self._regions[args[0]], self._robot_region(), [ground]).holds
+            if self._is_area(args[0]):
+                return self.world.holds(f"at(robot, {args[0]})")
+            return self.world.holds(f"near(robot, {args[0]})")
+        if pred == "followed":
+            return args[0] in self._followed
+        return self.kb.holds(pred, *args)
+
+
+def drop_implied(goals_by_frame: list[list[tuple[str, ...]]]) -> list[list[tuple[str, ...]]]:
+    """Coordinated commands: "take the bottles and bring them to the side table" -- taking
+    each bottle is a step of bringing it, so a ``holding(X)`` goal is dropped when a later
+    frame has a goal about X (one gripper cannot hold both bottles at once anyway)."""
+    out = []
+    for i, goals in enumerate(goals_by_frame):
+        later = {a for gs in goals_by_frame[i + 1:] for g in gs for a in g[1:]}
+        kept = [g for g in goals if not (g[0] == "holding" and g[1] in later)]
+        if kept:
+            out.append(kept)
+    return out

@@ -1,0 +1,172 @@
+"""Understanding what people say (thesis 6.2.1, Alg. 5): hearing, parsing, grounding, the
+clarification dialogue, statements learned; a command goes on to execution."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import planner
+import planner.pnp as pnp
+from kbengine.agent.base import Pending, RobotBase, fmt_fact
+from kbengine.agent.outcomes import CommandOutcome
+from kbengine.language import grounding as grounding_mod
+from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import parse
+
+__all__ = ["Understanding", "explanation_lines"]
+
+
+class Understanding(RobotBase):
+    """The robot's understanding (a part of :class:`kbengine.agent.Robot`)."""
+
+    def hear(self, text: str, *, speaker: str | None) -> CommandOutcome:
+        """An utterance: a command is grounded, planned and executed; a statement is learned."""
+        heard = self.world.speech(text, self.rng)
+        if heard != text:
+            self.narrate(f"{speaker or 'someone'} says {text!r}; the robot hears {heard!r}")
+        else:
+            self.narrate(f"{speaker or 'someone'} says: {text!r}")
+        self.lexicon = Lexicon.from_kb(self.kb)
+        parsed = parse(heard, self.lexicon)
+        if getattr(parsed.status, "value", "") == "not_understood" and heard != text:
+            spotted = self._spot_motion(heard)
+            if spotted is not None:
+                parsed = spotted
+        return self._understand(parsed, speaker=speaker, utterance=heard)
+
+    #: Words that tell a garbled utterance is about going somewhere.
+    MOTION_CUES = ("go", "move", "drive", "come", "front", "to")
+
+    def _spot_motion(self, heard: str) -> Any:
+        """Keyword spotting for a garbled utterance (speech noise, thesis 6.3.2).
+
+        When the grammar cannot read what was heard but it has a motion cue and names
+        exactly one known thing (a name, or a class with one known instance), the robot
+        takes it as "go in front of <that>" and says so; anything less sure stays not
+        understood, so the person repeats.
+        """
+        from kbengine.language.parser import Frame, ParseResult, ParseStatus, RefExpr
+
+        words = [w for w in heard.lower().replace(",", " ").split() if w]
+        if not any(w in self.MOTION_CUES for w in words):
+            return None
+        found: set[tuple[str, str]] = set()
+        for n in range(3, 0, -1):
+            for i in range(len(words) - n + 1):
+                entry = self.lexicon.lookup(tuple(words[i:i + n]))
+                if entry is not None and entry.kind in ("name", "class"):
+                    found.add((entry.kind, entry.target))
+        targets = set()
+        for kind, target in found:
+            if kind == "name":
+                targets.add(target)
+            else:
+                instances = [e for e in self.kb.instances(target) if e != "robot"]
+                if len(instances) == 1:
+                    targets.add(instances[0])
+                elif instances:
+                    return None  # "the table" among several: not sure enough
+        if len(targets) != 1:
+            return None
+        (target,) = targets
+        self.narrate(f"Sandy caught only part of it; it understands: go in front of {target}")
+        goal = RefExpr(text=target.replace("_", " "), name=target, determiner="the")
+        frame = Frame("Motion", "go", {"Goal": goal})
+        return ParseResult(heard, ParseStatus.PARSED, frames=[frame], readings=[[frame]])
+
+    def answer(self, text: str) -> CommandOutcome:
+        """The person's reply to the pending clarification question."""
+        from kbengine.language import dialogue
+
+        if self.pending is None:  # nothing asked: the person simply says it (again)
+            return self.hear(text, speaker=self.scenario.first_person)
+        pending, self.pending = self.pending, None
+        self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
+        self._refresh_dynamic_geometry()
+        result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
+                                         lexicon=self.lexicon, use_qsr=self.use_qsr)
+        return self._after_grounding(result, pending.parse, pending.speaker, pending.utterance)
+
+    def _understand(self, parsed: Any, *, speaker: str | None, utterance: str) -> CommandOutcome:
+        self._refresh_dynamic_geometry()
+        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+                                      use_qsr=self.use_qsr, robot="robot")
+        return self._after_grounding(result, parsed, speaker, utterance)
+
+    def _after_grounding(self, result: Any, parsed: Any, speaker: str | None, utterance: str) -> CommandOutcome:
+        self.last_grounding = result
+        status = result.status.value if hasattr(result.status, "value") else str(result.status)
+        status = status.lower()
+        roles = dict(result.roles)
+        for line in explanation_lines(result):
+            self.narrate("  " + line)
+        if status == "ambiguous":
+            self.pending = Pending(result, parsed, speaker, utterance)
+            question = result.question or "Which one do you mean?"
+            self.narrate(f"Sandy asks: {question}")
+            return CommandOutcome("asked", question, grounded=roles)
+        if status == "unknown" and getattr(parsed, "unknown_words", None) and not result.learned:
+            status = "not_understood"  # a word nobody knows: say which, do nothing
+        if status == "not_understood":
+            reply = getattr(result, "message", None) or "Sorry, I did not understand."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("not_understood", reply)
+        if status in ("inconsistent", "unsupported"):
+            reply = getattr(result, "message", None) or (
+                "I cannot do that." if status == "unsupported" else "That contradicts what I know.")
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("rejected", reply, grounded=roles)
+        if result.learned:
+            self.narrate("Sandy learns: " + ", ".join(fmt_fact(f) for f in result.learned))
+        frames = list(getattr(parsed, "frames", []) or [])
+        is_statement = getattr(result, "is_statement", None)
+        if is_statement is None:
+            is_statement = bool(frames) and all(
+                getattr(f, "frame", getattr(f, "name", "")) == "Being_located" for f in frames)
+        if is_statement or (status == "unknown" and result.learned and not roles):
+            reply = "I see. " + ("I learned: " + ", ".join(fmt_fact(f) for f in result.learned)
+                                 if result.learned else "I knew that already.")
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("learned", reply, grounded=roles)
+        if status == "unknown" and not roles:
+            reply = getattr(result, "message", None) or "I do not know what you mean."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("failed", reply)
+        return self.execute(result, frames, speaker)
+
+    def plan_only(self, text: str, *, speaker: str | None) -> dict[str, Any]:
+        """Parse, ground and plan ``text`` without executing anything (``sandy plan``).
+
+        Returns the grounding result, the goals, the planner's result and the compiled
+        Petri Net Plan (``None`` where a stage did not get that far).
+        """
+        self.lexicon = Lexicon.from_kb(self.kb)
+        parsed = parse(text, self.lexicon)
+        self._refresh_dynamic_geometry()
+        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+                                      use_qsr=self.use_qsr, robot="robot")
+        out: dict[str, Any] = {"parse": parsed, "grounding": result, "goals": [], "plan": None, "net": None}
+        status = getattr(result.status, "value", str(result.status)).lower()
+        if status not in ("grounded", "unknown") or not result.roles:
+            return out
+        self._introduce_hypotheticals(dict(getattr(result, "hypothetical", {}) or {}))
+        goals = [g for gs in self._goals_of_result(result, list(parsed.frames), speaker) for g in gs]
+        out["goals"] = goals
+        if not goals:
+            return out
+        snapshot = self.snapshot()
+        self.last_snapshot, self.last_goals = snapshot, goals
+        plan = planner.solve(snapshot, goals, timeout=20.0)
+        out["plan"] = plan
+        if plan.status.name == "SOLVED":
+            net = pnp.compile_plan([planner.format_action(a) for a in plan.actions], pnp.default_rules())
+            self.last_net = net
+            out["net"] = net
+        return out
+
+def explanation_lines(result: Any) -> list[str]:
+    lines = []
+    for role, items in (getattr(result, "explanations", {}) or {}).items():
+        for item in items:
+            lines.append(f"{role}: {item}")
+    return lines

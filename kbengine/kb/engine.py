@@ -1,0 +1,777 @@
+"""The knowledge base of a semantic map: Sandy's one door to SWI-Prolog (thesis 4.1, 5.2.1).
+
+:class:`KnowledgeBase` owns a KB module inside the process's SWI-Prolog engine, loaded
+from ``prolog/sandy.pl``: the basic concept hierarchy (Def. 4.1, Fig. 4.1/4.2), instances,
+relations with domain, range and functionality, disjoint classes, properties, lexical
+references, the spatial abstraction P_s and affordances (Remark 4.5).  Every change is a
+transaction: applied, checked for consistency (``violation/2`` rules), then committed to
+the journal or rolled back with the violations in words.
+
+This is the only module that imports pyswip, and it uses only a handful of SWI-Prolog C
+functions.  Every request is one term, written by the one audited quoting function
+:func:`kbengine.kb.terms.quote` (atoms always quoted, strings escaped, functor and variable
+names checked) and read by Prolog as *data* with ``term_string/3`` (quasi quotations
+refused) in ``sandy:py/2``; the reply comes back as ``write_canonical`` text read by
+:func:`kbengine.kb.terms.read_canonical`.  No user text is ever concatenated into Prolog
+source: a hostile string is just a quoted atom.  One text each way per call keeps the
+per-call cost low (a ctypes call costs microseconds; a term of 50,000 facts would need
+hundreds of thousands of them).  :meth:`KnowledgeBase.ask_text` is the one place where text
+from a file is read as a goal, and the goal must pass the allow-list of read-only
+predicates.
+
+Threads: SWI-Prolog runs one engine per process.  Every call takes one process-wide lock,
+and results are materialised into Python lists (``findall/3`` inside Prolog) before the
+lock is released, so no query stays open and pyswip's NestedQueryError cannot happen.
+Several :class:`KnowledgeBase` objects may exist at once: each has its own Prolog module
+(``sandy_kb_N``) and shares nothing with the others.
+
+>>> kb = KnowledgeBase()
+>>> kb.add_class("platform", "object")
+>>> kb.add_instance("platform_a", "platform")
+>>> kb.set_property("platform_a", "color", "yellow")
+>>> kb.ask("color", Var("E"), "yellow")
+[{'E': 'platform_a'}]
+>>> kb.type_of("platform_a")
+['platform', 'object', 'physical_thing', 'thing']
+>>> kb.close()
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import threading
+import weakref
+from collections.abc import Iterator, Mapping, Sequence
+from ctypes import POINTER, byref, c_char_p, c_int, c_size_t, c_uint, c_void_p
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from kbengine.errors import (
+    KBConsistencyError,
+    KBError,
+    KBQueryError,
+    KBSyntaxError,
+    KBValueError,
+)
+from kbengine.kb.terms import Change, Term, Text, Var, change_of, check_name, quote, read_canonical
+
+__all__ = [
+    "Change",
+    "KnowledgeBase",
+    "Term",
+    "Text",
+    "Transaction",
+    "TransactionResult",
+    "Var",
+    "Violation",
+]
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True)
+class Violation:
+    """A reason why the KB would be inconsistent (thesis 4.1; prolog/consistency.pl).
+
+    ``kind`` is one of ``unknown_class``, ``is_a_cycle``, ``disjoint_class``,
+    ``disjoint_instance``, ``domain``, ``range``, ``functional``, ``multiple_supports``,
+    ``contradiction``; ``details`` the terms involved; ``message`` the reason in words.
+    """
+
+    kind: str
+    details: tuple[Any, ...]
+    message: str
+
+    def __str__(self) -> str:
+        return self.message
+
+
+@dataclass(frozen=True)
+class TransactionResult:
+    """What :meth:`KnowledgeBase.apply` did.
+
+    ``committed`` is true when the changes are in the KB (and the journal); otherwise
+    ``violations`` says why they were rolled back.  ``changes`` lists the changes that
+    actually altered the KB (a fact told twice is told once), in stored form.
+    """
+
+    committed: bool
+    violations: tuple[Violation, ...] = ()
+    changes: tuple[Change, ...] = ()
+
+    def __bool__(self) -> bool:
+        return self.committed
+
+
+# --------------------------------------------------------------------------- the engine
+
+
+def _prolog_file() -> Path:
+    return Path(str(resources.files("prolog").joinpath("sandy.pl")))
+
+
+class _Native:
+    """The few SWI-Prolog C functions we call, with exact ctypes signatures."""
+
+    def __init__(self) -> None:
+        import pyswip  # noqa: F401  (initialises SWI-Prolog)
+        from pyswip import core
+
+        lib = core._lib
+        term = c_size_t
+
+        def fn(name: str, restype: Any, *argtypes: Any) -> Any:
+            f = lib[name]  # a fresh function object: pyswip's own bindings stay untouched
+            f.restype = restype
+            f.argtypes = list(argtypes)
+            return f
+
+        self.PL_ATOM = core.PL_ATOM
+        self.PL_STRING = core.PL_STRING
+        self.REP_UTF8 = core.REP_UTF8
+        self.CVT_STRING = core.CVT_STRING
+        self.CVT_WRITEQ = getattr(core, "CVT_WRITEQ", 0xC0)
+        self.Q_FLAGS = core.PL_Q_NODEBUG | core.PL_Q_CATCH_EXCEPTION
+
+        self.open_frame = fn("PL_open_foreign_frame", c_size_t)
+        self.discard_frame = fn("PL_discard_foreign_frame", None, c_size_t)
+        self.new_term_ref = fn("PL_new_term_ref", term)
+        self.new_term_refs = fn("PL_new_term_refs", term, c_size_t)
+        self.put_variable = fn("PL_put_variable", c_int, term)
+        self.put_chars = fn("PL_put_chars", c_int, term, c_int, c_size_t, c_char_p)
+        self.predicate = fn("PL_predicate", c_void_p, c_char_p, c_int, c_char_p)
+        self.call_predicate = fn("PL_call_predicate", c_int, c_void_p, c_int, c_void_p, term)
+        self.get_nchars = fn(
+            "PL_get_nchars", c_int, term, POINTER(c_size_t), POINTER(c_void_p), c_uint
+        )
+        self.exception = fn("PL_exception", term, c_size_t)
+        self.clear_exception = fn("PL_clear_exception", None)
+        self.mark_strings = fn("PL_mark_string_buffers", None, POINTER(c_size_t))
+        self.release_strings = fn("PL_release_string_buffers_from_mark", None, c_size_t)
+        self.thread_self = fn("PL_thread_self", c_int)
+        self.thread_attach = fn("PL_thread_attach_engine", c_int, c_void_p)
+        self.thread_destroy = fn("PL_thread_destroy_engine", c_int)
+
+
+class _EngineOfThread:
+    """Detaches the Prolog engine of a Python thread when that thread's locals go."""
+
+    def __init__(self, native: _Native) -> None:
+        self._native = native
+        self._thread = threading.get_ident()
+
+    def __del__(self) -> None:
+        # only from the thread that owns the engine (PL_thread_destroy_engine acts on the
+        # calling thread)
+        if threading.get_ident() == self._thread:
+            with contextlib.suppress(Exception):
+                self._native.thread_destroy()
+
+
+class _Engine:
+    """The process's SWI-Prolog engine with Sandy loaded; every call holds ``lock``.
+
+    SWI-Prolog is one engine per process, so this is the one object shared by all
+    knowledge bases (created on first use); it holds no knowledge itself.
+    """
+
+    _instance: _Engine | None = None
+    _create_lock = threading.Lock()
+
+    def __init__(self) -> None:
+        self.lock = threading.RLock()
+        self.n = _Native()
+        self._attached = threading.local()
+        self._pending_drops: list[str] = []
+        self._attach()
+        pred = self.n.predicate(b"use_module", 1, b"user")
+        path = str(_prolog_file()).encode("utf-8")
+        with self._frame():
+            t = self.n.new_term_ref()
+            self.n.put_chars(t, self.n.PL_ATOM | self.n.REP_UTF8, len(path), path)
+            if not self.n.call_predicate(None, self.n.Q_FLAGS, pred, t):
+                raise KBError(f"cannot load {_prolog_file()}: {self._take_exception()}")
+        self._py = self.n.predicate(b"py", 2, b"sandy")
+
+    @classmethod
+    def get(cls) -> _Engine:
+        """The engine, created on first use."""
+        with cls._create_lock:
+            if cls._instance is None:
+                cls._instance = cls()
+            return cls._instance
+
+    # -- plumbing --------------------------------------------------------------------
+
+    def _attach(self) -> None:
+        if getattr(self._attached, "ok", None) is not None:
+            return
+        if self.n.thread_self() == -1:
+            if self.n.thread_attach(None) < 0:
+                raise KBError("cannot attach a SWI-Prolog engine to this thread")
+            # destroyed with the thread's locals, when the thread ends
+            self._attached.ok = _EngineOfThread(self.n)
+        else:
+            self._attached.ok = True
+        self._attached.refs = self.n.new_term_refs(2)
+
+    @contextlib.contextmanager
+    def _frame(self) -> Iterator[None]:
+        fid = self.n.open_frame()
+        try:
+            yield
+        finally:
+            self.n.discard_frame(fid)
+
+    def _text(self, t: int, flags: int) -> str | None:
+        # Each conversion may stack a buffer; release it at once (SWI-Prolog aborts the
+        # process after too many stacked strings).
+        n = self.n
+        size = c_size_t()
+        ptr = c_void_p()
+        mark = c_size_t()
+        n.mark_strings(byref(mark))
+        try:
+            if not n.get_nchars(t, byref(size), byref(ptr), flags | n.REP_UTF8):
+                return None
+            return ctypes.string_at(ptr.value, size.value).decode("utf-8") if size.value else ""
+        finally:
+            n.release_strings(mark.value)
+
+    def _take_exception(self) -> str:
+        ex = self.n.exception(0)
+        text = self._text(ex, self.n.CVT_WRITEQ) if ex else None
+        self.n.clear_exception()
+        return text or "the goal failed"
+
+    def _drop_pending(self) -> None:
+        while self._pending_drops:
+            module = self._pending_drops.pop()
+            self._request(Term("drop", (module,)))
+
+    def _request(self, request: Term | str) -> Any:
+        """Send one request to sandy:py/2 and read the reply (the lock is held).
+
+        ``request`` is a Term, or text made only of :func:`quote` output.
+        """
+        n = self.n
+        text = request if isinstance(request, str) else quote(request)
+        data = text.encode("utf-8")
+        # Two term refs per thread, made once outside any frame and overwritten by each
+        # request: cheaper than a foreign frame per call.  Their old contents become
+        # garbage for Prolog's collector.
+        a0 = self._attached.refs
+        n.put_chars(a0, n.PL_STRING | n.REP_UTF8, len(data), data)
+        n.put_variable(a0 + 1)
+        if not n.call_predicate(None, n.Q_FLAGS, self._py, a0):
+            name = text.split("(", 1)[0]
+            raise KBQueryError(f"{name} failed: {self._take_exception()}")
+        reply = self._text(a0 + 1, n.CVT_STRING)
+        if reply is None:
+            raise KBQueryError(f"{text.split('(', 1)[0]}: no reply from Prolog")
+        return read_canonical(reply)
+
+    def call(self, pred: str, *args: Any) -> Any:
+        """Run the request ``pred(*args)`` of sandy:py/2 under the lock; return its reply.
+
+        ``pred`` may carry the ``kb_`` prefix of the matching sandy.pl predicate.
+        """
+        name = pred.removeprefix("kb_")
+        with self.lock:
+            self._attach()
+            self._drop_pending()
+            return self._request(Term(name, tuple(args)))
+
+    def apply(self, module: str, changes: Sequence[Change], check: bool) -> Any:
+        """The ``apply`` request, its text built change by change from :func:`quote`."""
+        text = (f"apply({quote(module)},[{','.join(map(_quote_change, changes))}],"
+                f"{'true' if check else 'false'})")
+        with self.lock:
+            self._attach()
+            self._drop_pending()
+            return self._request(text)
+
+    def schedule_drop(self, module: str) -> None:
+        """Forget a KB module at the next call (safe from a finalizer: no Prolog here)."""
+        self._pending_drops.append(module)
+
+
+def _raise_error(result: Term, *, change: bool = False) -> None:
+    """Turn a Prolog error(Class, Text) result into the fitting KBError.
+
+    For a change (``change=True``) every error is a bad value: the change is refused.
+    """
+    cls, text = result.args
+    if cls == "syntax":
+        raise KBSyntaxError(str(text))
+    if cls == "value" or change:
+        raise KBValueError(str(text))
+    raise KBQueryError(str(text))
+
+
+def _change_term(change: Change) -> Term:
+    if change.op not in ("tell", "retract"):
+        raise KBValueError(f"a change is tell or retract, not {change.op!r}")
+    check_name(change.pred, "predicate")
+    return Term(change.op, (Term(change.pred, tuple(change.args)),))
+
+
+def _quote_change(change: Change) -> str:
+    """``quote(_change_term(change))``, faster: bulk transactions have many changes."""
+    if change.op not in ("tell", "retract"):
+        raise KBValueError(f"a change is tell or retract, not {change.op!r}")
+    check_name(change.pred, "predicate")
+    if not change.args:
+        return f"{change.op}({change.pred})"
+    return f"{change.op}({change.pred}({','.join(map(quote, change.args))}))"
+
+
+def _violation_of(term: Term) -> Violation:
+    kind, details, text = term.args
+    return Violation(str(kind), tuple(details), str(text))
+
+
+# --------------------------------------------------------------------------- mutations
+
+
+class _Mutations:
+    """The named changes of thesis 4.1.1, shared by the KB and its transactions.
+
+    On a :class:`KnowledgeBase` each call is a checked transaction that returns None or
+    raises :class:`KBConsistencyError`; on a :class:`Transaction` it queues the changes.
+    """
+
+    def _submit(self, changes: list[Change]) -> Any:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def tell(self, pred: str, *args: Any) -> Any:
+        """Add the fact ``pred(*args)`` (a property when ``pred`` is no relation)."""
+        return self._submit([Change.tell(pred, *args)])
+
+    def retract(self, pred: str, *args: Any) -> Any:
+        """Remove every fact matching ``pred(*args)`` (:class:`Var` matches anything)."""
+        return self._submit([Change.retract(pred, *args)])
+
+    def add_class(self, cls: str, parent: str) -> Any:
+        """Declare ``is_a(cls, parent)``: a new class, or another parent of a class."""
+        return self._submit([Change.tell("is_a", check_name(cls, "class"),
+                                         check_name(parent, "class"))])
+
+    def add_instance(self, name: str, cls: str) -> Any:
+        """Declare ``instance_of(name, cls)``."""
+        return self._submit([Change.tell("instance_of", _entity(name), check_name(cls, "class"))])
+
+    def set_property(self, entity: str, key: str, value: Any) -> Any:
+        """Set the property ``key(entity, value)``, replacing any previous value."""
+        check_name(key, "property key")
+        return self._submit([Change.retract("prop", _entity(entity), key, Var("_")),
+                             Change.tell("prop", entity, key, value)])
+
+    def declare_relation(self, name: str, domain: str, range: str, *,
+                         functional: bool = False) -> Any:
+        """Declare a binary relation with its domain and range classes (4.1.1).
+
+        ``range`` may be ``"class"`` (the value is a class, as for ``usually_stores``) or
+        ``"literal"`` (any value); ``functional`` allows at most one value per subject.
+        """
+        changes = [Change.tell("relation", check_name(name, "relation"),
+                               check_name(domain, "class"), check_name(range, "class"))]
+        if functional:
+            changes.append(Change.tell("functional", name))
+        return self._submit(changes)
+
+    def declare_disjoint(self, c1: str, c2: str) -> Any:
+        """Declare that no instance belongs to both classes."""
+        return self._submit([Change.tell("disjoint", check_name(c1, "class"),
+                                         check_name(c2, "class"))])
+
+    def add_word(self, word: str, target: str) -> Any:
+        """Add ``lexical_reference(word, target)``: a word naming a class or an entity."""
+        if not isinstance(word, str) or not word:
+            raise KBValueError(f"a word must be a non-empty string, got {word!r}")
+        return self._submit([Change.tell("lexical_reference", str(word), _entity(target))])
+
+    def set_geometry(self, entity: str, x: float, y: float, heading: float = 0.0,
+                     width: float = 0.0, depth: float = 0.0) -> Any:
+        """Set the P_s abstraction of ``entity`` (Def. 4.2): pose and extent in metres/degrees."""
+        entity = _entity(entity)
+        vals = [float(v) for v in (x, y, heading, width, depth)]
+        return self._submit([Change.retract("pose", entity, Var("_"), Var("_"), Var("_")),
+                             Change.retract("extent", entity, Var("_"), Var("_")),
+                             Change.tell("pose", entity, vals[0], vals[1], vals[2]),
+                             Change.tell("extent", entity, vals[3], vals[4])])
+
+    def add_affordance(self, entity: str, affordance: str,
+                       parameters: Mapping[str, Any] | None = None, *,
+                       cls: str = "affordance") -> Any:
+        """Attach an affordance instance with its parameters (Remark 4.5, 5.7).
+
+        ``parameters`` (signature, descriptors, ...) become properties of the affordance
+        instance; values may be numbers, atoms, :class:`Text` or lists of them.
+        """
+        changes = [Change.tell("instance_of", _entity(affordance), check_name(cls, "class")),
+                   Change.tell("has_affordance", _entity(entity), affordance)]
+        for key, value in (parameters or {}).items():
+            changes.append(Change.retract("prop", affordance, check_name(key, "parameter"),
+                                          Var("_")))
+            changes.append(Change.tell("prop", affordance, key, value))
+        return self._submit(changes)
+
+
+def _entity(name: Any) -> str:
+    if not isinstance(name, str) or isinstance(name, Text) or not name:
+        raise KBValueError(f"an entity name must be a non-empty string, got {name!r}")
+    return name
+
+
+class Transaction(_Mutations):
+    """Changes collected inside ``with kb.transaction() as tx:`` and applied on exit.
+
+    On a normal exit the changes are applied together: committed if consistent, else rolled
+    back; :attr:`result` tells which.  An exception inside the block discards them.
+    """
+
+    def __init__(self, kb: KnowledgeBase, check: bool = True) -> None:
+        self._kb = kb
+        self._check = check
+        self.changes: list[Change] = []
+        self.result: TransactionResult | None = None
+
+    def _submit(self, changes: list[Change]) -> None:
+        self.changes.extend(changes)
+
+    def __enter__(self) -> Transaction:
+        return self
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        if exc_type is None:
+            self.result = self._kb.apply(self.changes, check=self._check)
+
+
+# --------------------------------------------------------------------------- the KB
+
+
+class KnowledgeBase(_Mutations):
+    """The predicates P of a semantic map SM = (R, M, P) (thesis Def. 4.2) in SWI-Prolog.
+
+    ``journal_dir``: a directory where every committed transaction is appended (fsync'd)
+    and replayed on open, so the robot resumes where it stopped (thesis 6.3.2).
+
+    Arguments are Python values: ``str`` -> atom, ``int``/``float`` -> number,
+    :class:`Var` -> variable, :class:`Text` -> string, lists/tuples -> lists,
+    :class:`Term` -> compound.  Results come back the same way (a Prolog string as
+    :class:`Text`, a compound as :class:`Term`).
+
+    Mutations (:meth:`tell`, :meth:`add_instance`, ...) are single transactions: they are
+    checked and raise :class:`KBConsistencyError` (carrying ``violations``) when they would
+    make the KB inconsistent, leaving it unchanged; :meth:`apply` and :meth:`transaction`
+    return the outcome instead.
+    """
+
+    def __init__(self, journal_dir: Path | str | None = None, *, fsync: bool = True) -> None:
+        self._engine = _Engine.get()
+        self._module: str = self._engine.call("new")
+        self._finalizer = weakref.finalize(self, self._engine.schedule_drop, self._module)
+        self._journal: Any = None
+        if journal_dir is not None:
+            from kbengine.kb.journal import Journal
+
+            journal = Journal(Path(journal_dir), fsync=fsync)
+            self._replay(journal.records())
+            self._journal = journal
+
+    # -- lifecycle -----------------------------------------------------------------------
+
+    @property
+    def module(self) -> str:
+        """The name of this KB's Prolog module (for diagnostics)."""
+        return self._module
+
+    @property
+    def journal_dir(self) -> Path | None:
+        """The journal directory, if any."""
+        return self._journal.directory if self._journal is not None else None
+
+    def close(self) -> None:
+        """Forget this KB's facts in Prolog and close its journal; the object is unusable."""
+        if self._finalizer.detach() is not None:
+            self._engine.call("drop", self._module)
+        if self._journal is not None:
+            self._journal.close()
+            self._journal = None
+
+    def __enter__(self) -> KnowledgeBase:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def _replay(self, records: Iterator[list[Change]]) -> None:
+        batch: list[Change] = []
+        for changes in records:
+            batch.extend(changes)
+            if len(batch) >= 5000:
+                self._apply_unlogged(batch)
+                batch = []
+        if batch:
+            self._apply_unlogged(batch)
+
+    def _apply_unlogged(self, changes: Sequence[Change]) -> None:
+        result = self._engine.apply(self._module, changes, False)
+        if result.name == "error":
+            _raise_error(result, change=True)
+
+    # -- changes -------------------------------------------------------------------------
+
+    def apply(self, changes: Sequence[Change], *, check: bool = True) -> TransactionResult:
+        """Apply ``changes`` as one transaction (thesis 6.1: check, then commit or roll back).
+
+        With ``check`` the changes are checked for the violations they can cause; if there
+        is one, everything is rolled back (the KB is exactly as before) and the result
+        lists the violations.  A committed transaction is in the journal when this returns.
+        Bad changes (a non-ground fact, a derived predicate) raise :class:`KBValueError`.
+        """
+        changes = list(changes)
+        engine = self._engine
+        with engine.lock:
+            result = engine.apply(self._module, changes, check)
+            if result.name == "error":
+                _raise_error(result, change=True)
+            if result.name == "rolled_back":
+                return TransactionResult(False, tuple(_violation_of(v) for v in result.args[0]))
+            effective = tuple(changes[t] if isinstance(t, int) else change_of(t)
+                              for t in result.args[0])
+            if effective and self._journal is not None:
+                try:
+                    self._journal.append(effective)
+                except OSError as exc:
+                    self._undo(effective)
+                    raise KBError(f"cannot write the journal: {exc}") from exc
+            return TransactionResult(True, (), effective)
+
+    def _undo(self, effective: Sequence[Change]) -> None:
+        inverse = [Change("retract" if c.op == "tell" else "tell", c.pred, c.args)
+                   for c in reversed(effective)]
+        self._apply_unlogged(inverse)
+
+    def _checked(self, changes: list[Change]) -> TransactionResult:
+        result = self.apply(changes)
+        if not result.committed:
+            raise KBConsistencyError(list(result.violations))
+        return result
+
+    def _submit(self, changes: list[Change]) -> None:
+        self._checked(changes)
+
+    def tell(self, pred: str, *args: Any) -> None:  # type: ignore[override]
+        """Add the fact ``pred(*args)``; raise :class:`KBConsistencyError` if inconsistent.
+
+        ``pred`` is a stored predicate (``is_a``, ``instance_of``, ``prop``, ``relation``,
+        ``functional``, ``disjoint``, ``lexical_reference``, ``pose``, ``extent``), a
+        declared relation (``on``, ``in``, ``held_by``, ``at``, ``connects``,
+        ``has_affordance``, ``usually_stores``, ``not_on``, ``not_in``, ...) or else a
+        property key: ``tell("color", "platform_a", "yellow")`` stores
+        ``prop(platform_a, color, yellow)``.
+        """
+        self._submit([Change.tell(pred, *args)])
+
+    def retract(self, pred: str, *args: Any) -> int:  # type: ignore[override]
+        """Remove the facts matching ``pred(*args)``; return how many were removed."""
+        return len(self._checked([Change.retract(pred, *args)]).changes)
+
+    def compact_journal(self) -> int:
+        """Rewrite the journal as one snapshot of the current facts; return its size.
+
+        A robot that runs for long journals every move; the snapshot replays to the same
+        KB (the basic hierarchy is not stored, a retracted basic fact is).
+        """
+        if self._journal is None:
+            raise KBError("this knowledge base has no journal")
+        with self._engine.lock:
+            base_kb = KnowledgeBase()
+            base = base_kb.facts()
+            base_kb.close()
+            current = self.facts()
+            base_keys = {repr(f) for f in base}
+            current_keys = {repr(f) for f in current}
+            changes = [Change("retract", p, a) for p, a in base if repr((p, a)) not in current_keys]
+            changes += [Change("tell", p, a) for p, a in current if repr((p, a)) not in base_keys]
+            self._journal.rewrite(changes)
+            return len(changes)
+
+    def transaction(self, *, check: bool = True) -> Transaction:
+        """``with kb.transaction() as tx: tx.tell(...)`` -- applied together on exit."""
+        return Transaction(self, check)
+
+    # -- queries -------------------------------------------------------------------------
+
+    def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
+        """The solutions of ``pred(*args)`` as dicts binding the :class:`Var` names.
+
+        ``pred`` is any predicate of the query vocabulary (stored, derived such as
+        ``type_of``/``subclass_of``/``violation``, a relation or a property key).
+        A goal without variables gives ``[{}]`` when it holds and ``[]`` otherwise.
+        """
+        check_name(pred, "predicate")
+        names = _var_names(args)
+        goal = Term(pred, tuple(args))
+        result = self._engine.call("kb_run", self._module, goal, [Var(n) for n in names])
+        if result.name == "error":
+            _raise_error(result)
+        return [dict(zip(names, row, strict=True)) for row in result.args[0]]
+
+    def ask_one(self, pred: str, *args: Any) -> dict[str, Any] | None:
+        """The first solution of :meth:`ask`, or None."""
+        rows = self.ask(pred, *args)
+        return rows[0] if rows else None
+
+    def holds(self, pred: str, *args: Any) -> bool:
+        """True when ``pred(*args)`` has a solution (the search stops at the first)."""
+        check_name(pred, "predicate")
+        result = self._engine.call("exists", self._module, Term(pred, tuple(args)))
+        if result.name == "error":
+            _raise_error(result)
+        return result.args[0] == "true"
+
+    def count(self, pred: str, *args: Any) -> int:
+        """The number of solutions of ``pred(*args)``."""
+        check_name(pred, "predicate")
+        result = self._engine.call("kb_count", self._module, Term(pred, tuple(args)))
+        if result.name == "error":
+            _raise_error(result)
+        return int(result.args[0])
+
+    def ask_text(self, goal_text: str, *, strict: bool = False) -> list[dict[str, Any]]:
+        """Run a read-only goal written in Prolog syntax (scenario ``kb`` expectations).
+
+        The text is read as data by Prolog (no code runs while reading) and every predicate
+        must be in the query vocabulary or a few side-effect-free built-ins
+        (``=``, ``\\=``, ``==``, comparisons, ``member/2``, ``\\+``, ``findall/3``,
+        ``aggregate_all/3``, ...); anything else raises :class:`KBQueryError`, unreadable
+        text :class:`KBSyntaxError`.  Returns one dict per solution binding the named
+        variables (not those starting with ``_``).
+
+        A binary goal whose name is no relation is a property goal (``color(E, red)``);
+        with ``strict`` a property key that no entity has raises :class:`KBQueryError`
+        instead of failing -- use it for ``kb_not`` expectations, where a typo would
+        otherwise pass.
+        """
+        if not isinstance(goal_text, str):
+            raise KBValueError(f"a goal must be text, got {goal_text!r}")
+        result = self._engine.call("kb_run_text", self._module, Text(goal_text),
+                                   "true" if strict else "false")
+        if result.name == "error":
+            _raise_error(result)
+        names, rows = result.args
+        return [dict(zip(names, row, strict=True)) for row in rows]
+
+    def classes(self) -> list[str]:
+        """Every class, sorted."""
+        return sorted({r["C"] for r in self.ask("class", Var("C"))})
+
+    def instances(self, cls: str | None = None) -> list[str]:
+        """Every instance (of ``cls`` through the hierarchy, when given), sorted."""
+        if cls is None:
+            rows = self.ask("instance", Var("E"))
+        else:
+            rows = self.ask("type_of", Var("E"), check_name(cls, "class"))
+        return sorted({r["E"] for r in rows})
+
+    def type_of(self, entity: str) -> list[str]:
+        """Every class of ``entity``, the most specific first, ending with ``thing``."""
+        result = self._engine.call("kb_types", self._module, _entity(entity))
+        return list(result)
+
+    def class_of(self, entity: str) -> str | None:
+        """The most specific class of ``entity`` (the first of :meth:`type_of`), or None."""
+        types = self.type_of(entity)
+        return types[0] if types else None
+
+    def subclass_of(self, cls: str, parent: str) -> bool:
+        """True when ``parent`` is a proper ancestor of ``cls`` (transitive, not reflexive)."""
+        return self.holds("subclass_of", check_name(cls, "class"), check_name(parent, "class"))
+
+    def kind_of(self, cls: str, parent: str) -> bool:
+        """True when ``cls`` is ``parent`` or one of its subclasses (reflexive)."""
+        return self.holds("kind_of", check_name(cls, "class"), check_name(parent, "class"))
+
+    def properties(self, entity: str) -> dict[str, Any]:
+        """The properties of ``entity`` as ``{key: value}``."""
+        rows = self.ask("prop", _entity(entity), Var("K"), Var("V"))
+        return {r["K"]: r["V"] for r in rows}
+
+    def words(self, target: str | None = None) -> list[tuple[str, str]]:
+        """The lexical references ``(word, target)`` (of ``target`` when given)."""
+        t = Var("T") if target is None else _entity(target)
+        rows = self.ask("lexical_reference", Var("W"), t)
+        return [(r["W"], r.get("T", target)) for r in rows]
+
+    def geometry(self, entity: str) -> tuple[float, float, float, float, float] | None:
+        """``(x, y, heading, width, depth)`` of ``entity`` from P_s, or None."""
+        pose = self.ask_one("pose", _entity(entity), Var("X"), Var("Y"), Var("H"))
+        if pose is None:
+            return None
+        ext = self.ask_one("extent", entity, Var("W"), Var("D")) or {"W": 0.0, "D": 0.0}
+        return (pose["X"], pose["Y"], pose["H"], ext["W"], ext["D"])
+
+    def affordances(self, entity: str) -> dict[str, dict[str, Any]]:
+        """The affordances of ``entity``: ``{affordance: {parameter: value}}``."""
+        rows = self.ask("affordance", _entity(entity), Var("A"), Var("P"))
+        return {r["A"]: {p.args[0]: p.args[1] for p in r["P"]} for r in rows}
+
+    def violations(self) -> list[Violation]:
+        """Every violation of the KB (the full check); empty iff the KB is consistent."""
+        result = self._engine.call("kb_violations", self._module)
+        return [_violation_of(v) for v in result]
+
+    def is_consistent(self) -> bool:
+        """True when there is no violation."""
+        return not self.violations()
+
+    def facts(self) -> list[tuple[str, tuple[Any, ...]]]:
+        """Every stored fact as ``(predicate, args)``, TBox first (properties as ``prop``)."""
+        result = self._engine.call("kb_facts", self._module)
+        return [(t.name, t.args) if isinstance(t, Term) else (str(t), ()) for t in result]
+
+    def parse_fact(self, text: str) -> Change:
+        """Read one ground fact written in Prolog syntax (a scenario's ``facts``) as data.
+
+        Raises :class:`KBValueError` for a rule, a directive, a conjunction, a non-ground
+        term or a predicate the KB cannot store, :class:`KBSyntaxError` for unreadable text.
+        """
+        if not isinstance(text, str):
+            raise KBValueError(f"a fact must be text, got {text!r}")
+        result = self._engine.call("kb_parse_fact", self._module, Text(text))
+        if result.name == "error":
+            _raise_error(result)
+        fact = result.args[0]
+        if isinstance(fact, Term):
+            return Change.tell(fact.name, *fact.args)
+        return Change.tell(str(fact))
+
+    def _call(self, pred: str, *args: Any) -> Any:
+        """Call ``sandy:pred(Module, *args, Result)`` (for kbengine's own modules)."""
+        return self._engine.call(pred, self._module, *args)
+
+
+def _var_names(args: Sequence[Any]) -> list[str]:
+    names: list[str] = []
+
+    def walk(v: Any) -> None:
+        if isinstance(v, Var):
+            if v.name != "_" and v.name not in names:
+                names.append(v.name)
+        elif isinstance(v, Term):
+            for a in v.args:
+                walk(a)
+        elif isinstance(v, list | tuple):
+            for a in v:
+                walk(a)
+
+    for a in args:
+        walk(a)
+    return names

@@ -1,0 +1,409 @@
+"""A read view over the KB with a cache, and the map index cache (thesis 6.2.1: few, selective
+queries, never one per candidate); typicality of places (thesis 1.1, ``usually_stores``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = [
+    "KBView",
+    "MAP_TREES",
+    "atom_text",
+    "by_typicality",
+    "candidate_places",
+]
+
+
+#: Prolog's operator atoms of the plain-name form: written quoted in a goal text.
+_OPERATOR_ATOMS = frozenset({
+    "as", "discontiguous", "div", "dynamic", "initialization", "is", "meta_predicate", "mod",
+    "module_transparent", "multifile", "public", "rdiv", "rem", "table",
+    "thread_initialization", "thread_local", "volatile", "xor",
+})  # fmt: skip
+
+
+def _plain_name(name: str) -> bool:
+    from kbengine.kb.terms import is_name
+
+    return is_name(name) and name not in _OPERATOR_ATOMS
+
+
+def atom_text(name: str) -> str:
+    """``name`` as a Prolog atom in a goal text: bare when it is a plain name (a goal text
+    without quotes is sent to the KB without escaping it character by character), quoted
+    otherwise (:func:`kbengine.kb.terms.quote`)."""
+    from kbengine.kb.terms import quote
+
+    return name if _plain_name(name) else quote(name)
+
+
+# =========================================================================== map index
+@dataclass
+class _MapTree:
+    """An STRtree over every region of one geometry mapping M_s, in the mapping's order."""
+
+    geometry: Mapping[str, Any]
+    names: list[str]
+    regions: list[Any]
+    geoms: Any  # numpy array of shapely geometries, aligned with ``names``
+    tree: Any  # shapely.STRtree
+
+    def valid_for(self, geometry: Mapping[str, Any]) -> bool:
+        """True while ``geometry`` holds exactly the indexed regions (same names, same
+        region objects -- regions are frozen, so a changed region is a new object)."""
+        import operator
+
+        return geometry is self.geometry and len(geometry) == len(self.names) and \
+            all(map(operator.is_, map(geometry.get, self.names), self.regions))
+
+
+class _MapTreeCache:
+    """The STRtrees of the last few geometry mappings grounded against (thesis 6.2.1: M_s
+    changes far less often than commands arrive). An entry is keyed on the mapping's
+    identity, keeps the mapping alive (so the key cannot be reused) and is rebuilt when
+    the mapping's content changed (:meth:`_MapTree.valid_for`, O(n) identity checks --
+    much cheaper than building the tree)."""
+
+    SIZE = 4
+
+    def __init__(self) -> None:
+        self._entries: dict[int, _MapTree] = {}
+
+    def get(self, geometry: Mapping[str, Any]) -> _MapTree:
+        """The tree over ``geometry``, built at most once while it does not change."""
+        entry = self._entries.get(id(geometry))
+        if entry is not None and entry.valid_for(geometry):
+            return entry
+        import numpy as np
+        import shapely
+
+        names = list(geometry)
+        regions = [geometry[n] for n in names]
+        geoms = np.array([r.geometry for r in regions], dtype=object)
+        entry = _MapTree(geometry, names, regions, geoms, shapely.STRtree(geoms))
+        self._entries.pop(id(geometry), None)
+        while len(self._entries) >= self.SIZE:
+            self._entries.pop(next(iter(self._entries)))
+        self._entries[id(geometry)] = entry
+        return entry
+
+
+#: The one cache of map trees (a cache only: an answer never depends on it).
+MAP_TREES = _MapTreeCache()
+
+
+# =========================================================================== KB view
+class KBView:
+    """Cached read access to the KB for one grounding (few round trips, no per-candidate
+    queries on large candidate sets)."""
+
+    def __init__(self, kb: Any) -> None:
+        from kbengine.kb.engine import Var
+
+        self.kb = kb
+        self.Var = Var
+        self._inst: dict[str, list[str]] = {}
+        self._types: dict[str, list[str]] = {}
+        self._rel_to: dict[tuple[str, str], set[str]] = {}
+        self._loc: dict[str, dict[str, list[tuple[str, str]]]] | None = None
+        self._props: dict[tuple[str, str], set[str]] = {}
+        self._prop_all: dict[str, dict[str, str]] = {}
+        self._ancestors: dict[str, list[str]] = {}
+        self._all: set[str] | None = None
+        self._count: dict[str, int] = {}
+        self._props_of: dict[str, dict[str, str]] = {}
+        self._seed_goals: dict[frozenset[str], str] = {}
+        self._loc_of: dict[str, list[tuple[str, str]]] = {}
+
+    def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
+        try:
+            return self.kb.ask(pred, *args)
+        except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+            return []
+
+    def collect(self, template: str, goal: str) -> list[Any]:
+        """Every binding of ``template`` in the solutions of the Prolog ``goal``, as one
+        list (``findall/3``: one reply term, much cheaper to read than one row per
+        solution); raises what :meth:`KnowledgeBase.ask_text` raises."""
+        rows = self.kb.ask_text(f"findall({template}, ({goal}), L__)")
+        return list(rows[0]["L__"]) if rows else []
+
+    def instances(self, cls: str) -> list[str]:
+        """Every instance of ``cls`` (through the hierarchy), sorted; as
+        :meth:`KnowledgeBase.instances` in one findall."""
+        from kbengine.kb.terms import is_name
+
+        if cls not in self._inst:
+            try:
+                if not is_name(cls):
+                    raise ValueError(cls)
+                found = self.collect("E", f"type_of(E, {atom_text(cls)})")
+                self._inst[cls] = sorted({str(e) for e in found})
+            except Exception:  # noqa: BLE001 - an unknown class has no instances
+                self._inst[cls] = []
+        return self._inst[cls]
+
+    def count_instances(self, cls: str) -> int:
+        if cls in self._inst:
+            return len(self._inst[cls])
+        if cls not in self._count:
+            try:
+                self._count[cls] = int(self.kb.count("type_of", self.Var("E"), cls))
+            except Exception:  # noqa: BLE001
+                self._count[cls] = 0
+        return self._count[cls]
+
+    def note_seed_goal(self, names: set[str], goal: str) -> None:
+        """Remember that ``names`` are exactly the solutions E of the Prolog ``goal``:
+        :meth:`members` then joins that goal with the class instead of sending every
+        name."""
+        self._seed_goals[frozenset(names)] = goal
+
+    def members(self, names: Iterable[str], cls: str) -> list[str]:
+        """Those of ``names`` that are instances of ``cls`` (one query)."""
+        names = sorted(set(names))
+        if not names:
+            return []
+        if cls in self._inst:
+            inst = set(self._inst[cls])
+            return [n for n in names if n in inst]
+        seed_goal = self._seed_goals.get(frozenset(names)) if len(names) > 16 else None
+        if seed_goal is not None:
+            try:
+                found = {str(e) for e in self.collect(
+                    "E", f"{seed_goal}, type_of(E, {atom_text(cls)})")}
+                return [n for n in names if n in found]
+            except Exception:  # noqa: BLE001 - ask with the names below
+                pass
+        goal = f"member(E, [{', '.join(atom_text(n) for n in names)}]), type_of(E, {atom_text(cls)})"
+        try:
+            return sorted({str(e) for e in self.collect("E", goal)})
+        except Exception:  # noqa: BLE001 - fall back to the full list
+            inst = set(self.instances(cls))
+            return [n for n in names if n in inst]
+
+    def all_entities(self) -> set[str]:
+        if self._all is None:
+            self._all = {str(e) for e in self.kb.instances()}
+        return self._all
+
+    def exists(self, name: str) -> bool:
+        if self._all is not None:
+            return name in self._all
+        return bool(self.types(name))
+
+    def first_not_existing(self, names: Sequence[str]) -> str | None:
+        """The first of ``names`` that is no entity of the KB, or None (one query for all;
+        the same answer as :meth:`exists` name by name)."""
+        if self._all is not None:
+            return next((n for n in names if n not in self._all), None)
+        todo = [n for n in names if n not in self._types]
+        found: str | None = None
+        if todo:
+            goal = (f"once((member(E, [{', '.join(atom_text(n) for n in todo)}]), "
+                    f"\\+ type_of(E, _)))")
+            try:
+                rows = self.kb.ask_text(goal)
+                found = str(rows[0]["E"]) if rows else None
+            except Exception:  # noqa: BLE001 - fall back to one query per name
+                found = next((n for n in todo if not self.types(n)), None)
+            if found is not None:
+                self._types[found] = []
+        for n in names:
+            if n == found or (n in self._types and not self._types[n]):
+                return n
+        return None
+
+    def types(self, entity: str) -> list[str]:
+        if entity not in self._types:
+            try:
+                self._types[entity] = [str(c) for c in self.kb.type_of(entity)]
+            except Exception:  # noqa: BLE001
+                self._types[entity] = []
+        return self._types[entity]
+
+    def is_a(self, entity: str, cls: str) -> bool:
+        return cls in self.types(entity)
+
+    def class_of(self, entity: str) -> str | None:
+        t = self.types(entity)
+        return t[0] if t else None
+
+    def ancestors(self, cls: str) -> list[str]:
+        """Proper superclasses, nearest first."""
+        if cls not in self._ancestors:
+            out: list[str] = []
+            frontier = [cls]
+            while frontier:
+                nxt: list[str] = []
+                for c in frontier:
+                    for row in self.ask("is_a", c, self.Var("P")):
+                        p = str(row["P"])
+                        if p not in out and p != cls:
+                            out.append(p)
+                            nxt.append(p)
+                frontier = nxt
+            self._ancestors[cls] = out
+        return self._ancestors[cls]
+
+    def related_to(self, rel: str, ground: str) -> set[str]:
+        """X with rel(X, ground) (``in`` also reads ``at`` for rooms)."""
+        key = (rel, ground)
+        if key not in self._rel_to:
+            xs = {str(r["X"]) for r in self.ask(rel, self.Var("X"), ground)}
+            if rel == "in":
+                xs |= {str(r["X"]) for r in self.ask("at", self.Var("X"), ground)}
+            self._rel_to[key] = xs
+        return self._rel_to[key]
+
+    def rows_for(self, names: Sequence[str], goal: str, var: str) -> list[dict[str, Any]]:
+        """The solutions of ``member(<var>, names), <goal>`` (one query for all ``names``;
+        for each name the solutions come in the order ``goal`` alone gives them)."""
+        if not names:
+            return []
+        text = f"member({var}, [{', '.join(atom_text(n) for n in names)}]), {goal}"
+        return self.kb.ask_text(text)
+
+    def prefetch_related(self, rel: str, grounds: Sequence[str]) -> None:
+        """Fill :meth:`related_to` for every one of ``grounds`` with one query (two for
+        ``in``); on any error nothing is filled (each is then asked alone)."""
+        todo = [g for g in dict.fromkeys(grounds) if (rel, g) not in self._rel_to]
+        if len(todo) < 2 or not _plain_name(rel):
+            return
+        preds = (rel, "at") if rel == "in" else (rel,)
+        found: dict[str, set[str]] = {g: set() for g in todo}
+        try:
+            for pred in preds:
+                for r in self.rows_for(todo, f"{pred}(X, G)", "G"):
+                    found[str(r["G"])].add(str(r["X"]))
+        except Exception:  # noqa: BLE001 - a predicate the KB does not know: ask one by one
+            return
+        for g, xs in found.items():
+            self._rel_to[(rel, g)] = xs
+
+    def prefetch_props(self, entities: Sequence[str]) -> None:
+        """Fill :meth:`props` for every one of ``entities`` with one query."""
+        todo = [e for e in dict.fromkeys(entities) if e not in self._props_of]
+        if len(todo) < 2:
+            return
+        found: dict[str, dict[str, str]] = {e: {} for e in todo}
+        try:
+            for r in self.rows_for(todo, "prop(E, K, V)", "E"):
+                found[str(r["E"])][str(r["K"])] = str(r["V"])
+        except Exception:  # noqa: BLE001 - ask one by one
+            return
+        self._props_of.update(found)
+
+    def locations(self) -> dict[str, list[tuple[str, str]]]:
+        """entity -> [(relation, support)] for on/in/held_by/at (one query each)."""
+        if self._loc is None:
+            loc: dict[str, list[tuple[str, str]]] = {}
+            for pred in ("on", "in", "held_by", "at"):
+                for r in self.ask(pred, self.Var("X"), self.Var("Y")):
+                    loc.setdefault(str(r["X"]), []).append((pred, str(r["Y"])))
+            self._loc = {"": []} | loc
+        return self._loc
+
+    def location_of(self, entity: str) -> list[tuple[str, str]]:
+        """[(relation, support)] of ``entity`` for on/in/held_by/at, as in
+        :meth:`locations` (asked for this entity alone unless prefetched)."""
+        if self._loc is not None:
+            return self._loc.get(entity, [])
+        if entity not in self._loc_of:
+            self.prefetch_locations([entity])
+        return self._loc_of[entity]
+
+    def prefetch_locations(self, entities: Sequence[str]) -> None:
+        """Fill :meth:`location_of` for every one of ``entities`` with one query per
+        relation (not every location of the map)."""
+        if self._loc is not None:
+            return
+        todo = [e for e in dict.fromkeys(entities) if e not in self._loc_of]
+        if not todo:
+            return
+        found: dict[str, list[tuple[str, str]]] = {e: [] for e in todo}
+        for pred in ("on", "in", "held_by", "at"):
+            try:
+                rows = self.rows_for(todo, f"{pred}(E, Y)", "E")
+            except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+                rows = []
+            for r in rows:
+                found[str(r["E"])].append((pred, str(r["Y"])))
+        self._loc_of.update(found)
+
+    def with_property(self, key: str, value: str) -> set[str]:
+        k = (key, value)
+        if k not in self._props:
+            try:
+                found = self.collect("E", f"prop(E, {atom_text(key)}, {atom_text(value)})")
+                self._props[k] = {str(e) for e in found}
+            except Exception:  # noqa: BLE001 - a key the KB does not know has no facts
+                self._props[k] = set()
+        return self._props[k]
+
+    def property_values(self, key: str) -> dict[str, str]:
+        if key not in self._prop_all:
+            self._prop_all[key] = {str(r["E"]): str(r["V"])
+                                   for r in self.ask("prop", self.Var("E"), key, self.Var("V"))}
+        return self._prop_all[key]
+
+    def props(self, entity: str) -> dict[str, str]:
+        if entity not in self._props_of:
+            self._props_of[entity] = {str(r["K"]): str(r["V"]) for r in self.ask(
+                "prop", entity, self.Var("K"), self.Var("V"))}
+        return dict(self._props_of[entity])
+
+    def held_by(self, entity: str) -> str | None:
+        rows = self.ask("held_by", entity, self.Var("P"))
+        return str(rows[0]["P"]) if rows else None
+
+
+# =========================================================================== typicality
+def candidate_places(kb: Any, cls: str, *, entity: str | None = None) -> list[str]:
+    """The places where an object of class ``cls`` is usually stored, best first (thesis
+    1.1): places that ``usually_stores`` the class itself, then its parent, and so on up
+    the hierarchy (so a platform that stores ``screwdriver`` is the next candidate for a
+    ``slotted_screwdriver``); ties by name. Places with a recorded negative observation
+    (``not_on(X, P)`` / ``not_in(X, P)``, "looked and it was not there") for ``entity``
+    -- or, without ``entity``, for the class or any of its instances -- are left out.
+    """
+    view = kb if isinstance(kb, KBView) else KBView(kb)
+    chain = [cls, *view.ancestors(cls)]
+    rank = {c: i for i, c in enumerate(chain)}
+    rows = view.ask("usually_stores", view.Var("P"), view.Var("C"))
+    scored = sorted({(rank[str(r["C"])], str(r["P"])) for r in rows if str(r["C"]) in rank})
+    negative: set[str] = set()
+    for pred in ("not_on", "not_in"):
+        for r in view.ask(pred, view.Var("X"), view.Var("P")):
+            x = str(r["X"])
+            if entity is not None:
+                if x == entity:
+                    negative.add(str(r["P"]))
+            elif x == cls or view.is_a(x, cls):
+                negative.add(str(r["P"]))
+    out: list[str] = []
+    for _, place in scored:
+        if place not in out and place not in negative:
+            out.append(place)
+    return out
+
+
+def by_typicality(view: KBView, places: Sequence[str], cls: str | None) -> tuple[list[str], str]:
+    """The best places among ``places`` for an object of class ``cls`` and why."""
+    if not cls or len(places) < 2:
+        return list(places), ""
+    chain = [cls, *view.ancestors(cls)]
+    stores: dict[str, set[str]] = {}
+    for r in view.ask("usually_stores", view.Var("P"), view.Var("C")):
+        stores.setdefault(str(r["P"]), set()).add(str(r["C"]))
+    for depth, c in enumerate(chain):
+        best = [p for p in places if c in stores.get(p, ())]
+        if best:
+            what = c if depth == 0 else f"{c} (a {cls.replace('_', ' ')} is a {c.replace('_', ' ')})"
+            return best, f"usually stores {what}"
+    return list(places), ""
+
+

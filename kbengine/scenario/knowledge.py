@@ -1,0 +1,170 @@
+"""Loading a scenario's ``[knowledge]`` section into a KB (spec/scenario.md; thesis 4.1.1).
+
+The section gives the robot's beliefs at the start: ``classes`` (``[child, parent]`` pairs
+extending the basic concept hierarchy), ``known`` (which world entities are already
+mapped, or ``"all"``), ``facts`` (ground facts in Prolog syntax, read by Prolog as data: a
+rule or a non-ground term is refused) and ``words`` (extra lexical references per class or
+entity).  Everything goes into one transaction: the knowledge loads completely or not at
+all, and an inconsistency is reported in words.
+
+For each known entity of the world the KB gets ``instance_of(Name, Class)``, its
+properties (any key besides the geometry and placement keys), its P_s geometry
+(``center``/``size``/``heading`` or a ``polygon``) and its ``on``/``in``/``held_by``
+placement when the support is known too.  Every person of the world is known (the robot
+talks to them), as is the robot itself (``instance_of(robot, robot)``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+from kbengine.errors import KBError, KBInputError
+from kbengine.kb.terms import Change, is_name
+
+if TYPE_CHECKING:
+    from kbengine.kb.engine import KnowledgeBase, TransactionResult
+
+__all__ = ["ENTITY_KEYS", "entity_changes", "knowledge_changes", "load_knowledge"]
+
+#: Keys of a world entity that are not properties.
+ENTITY_KEYS = frozenset({"name", "class", "center", "size", "heading", "polygon", "on", "in",
+                         "held_by", "points", "thickness", "pose", "attention"})
+_PLACEMENT = ("on", "in", "held_by")
+_SECTION_KEYS = frozenset({"classes", "known", "facts", "words"})
+
+
+def _value(v: Any) -> Any:
+    """A TOML value as a KB value: strings are atoms, nested tables are refused."""
+    if isinstance(v, bool | int | float | str):
+        return v
+    if isinstance(v, list):
+        return [_value(x) for x in v]
+    raise KBInputError(f"a property value must be a string, number or list, got {v!r}")
+
+
+def _geometry(entity: Mapping[str, Any], where: str) -> list[Change]:
+    name = entity["name"]
+    try:
+        if "polygon" in entity:
+            pts = [(float(x), float(y)) for x, y in entity["polygon"]]
+            xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+            x, y = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+            width, depth, heading = max(xs) - min(xs), max(ys) - min(ys), 0.0
+        elif "center" in entity:
+            x, y = (float(c) for c in entity["center"])
+            width, depth = (float(s) for s in entity.get("size", [0.0, 0.0]))
+            heading = float(entity.get("heading", 0.0))
+        elif "pose" in entity:
+            x, y, heading = (float(c) for c in entity["pose"])
+            width = depth = 0.0
+        else:
+            return []
+    except (TypeError, ValueError) as exc:
+        raise KBInputError(f"{where}: bad geometry ({exc})") from None
+    return [Change.tell("pose", name, x, y, heading), Change.tell("extent", name, width, depth)]
+
+
+def entity_changes(entity: Mapping[str, Any], known: set[str], where: str = "entity",
+                   default_class: str | None = None) -> list[Change]:
+    """The changes that make a world entity known: class, properties, geometry, placement."""
+    name = entity.get("name")
+    cls = entity.get("class", default_class)
+    if not isinstance(name, str) or not name:
+        raise KBInputError(f"{where}: name: a non-empty string is required")
+    if not is_name(cls):
+        raise KBInputError(f"{where}: class: expected a name [a-z][a-z0-9_]*, got {cls!r}")
+    changes = [Change.tell("instance_of", name, cls)]
+    for key, value in entity.items():
+        if key in ENTITY_KEYS:
+            continue
+        if not is_name(key):
+            raise KBInputError(f"{where}: {key}: a property key must match [a-z][a-z0-9_]*")
+        changes.append(Change.tell("prop", name, key, _value(value)))
+    changes.extend(_geometry(entity, where))
+    for rel in _PLACEMENT:
+        support = entity.get(rel)
+        if isinstance(support, str) and support in known:
+            changes.append(Change.tell(rel, name, support))
+    return changes
+
+
+def knowledge_changes(kb: KnowledgeBase, section: Mapping[str, Any], *,
+                      entities: Sequence[Mapping[str, Any]] = (),
+                      people: Sequence[Mapping[str, Any]] = ()) -> list[Change]:
+    """The changes of a ``[knowledge]`` section; raises :class:`KBInputError` on bad input."""
+    if not isinstance(section, Mapping):
+        raise KBInputError("knowledge: expected a table")
+    unknown_keys = set(section) - _SECTION_KEYS
+    if unknown_keys:
+        raise KBInputError(f"knowledge: unknown keys {sorted(unknown_keys)} "
+                           f"(expected {sorted(_SECTION_KEYS)})")
+    changes: list[Change] = []
+    for i, pair in enumerate(section.get("classes", [])):
+        if (not isinstance(pair, list | tuple) or len(pair) != 2
+                or not all(is_name(c) for c in pair)):
+            raise KBInputError(f"knowledge.classes[{i}]: expected [child, parent] names, "
+                               f"got {pair!r}")
+        changes.append(Change.tell("is_a", pair[0], pair[1]))
+
+    by_name = {e.get("name"): e for e in entities}
+    known_spec = section.get("known", [])
+    if known_spec == "all":
+        known = {n for n in by_name if isinstance(n, str)}
+    elif isinstance(known_spec, list) and all(isinstance(n, str) for n in known_spec):
+        missing = [n for n in known_spec if n not in by_name]
+        if missing:
+            raise KBInputError(f"knowledge.known: no world entity named {', '.join(missing)}")
+        known = set(known_spec)
+    else:
+        raise KBInputError("knowledge.known: expected \"all\" or a list of entity names")
+    people_names = {p.get("name") for p in people if isinstance(p.get("name"), str)}
+    known_all = known | people_names | {"robot"}
+
+    changes.append(Change.tell("instance_of", "robot", "robot"))
+    for i, person in enumerate(people):
+        changes.extend(entity_changes(person, known_all, f"world.people[{i}]", "person"))
+    for i, entity in enumerate(entities):
+        if entity.get("name") in known:
+            changes.extend(entity_changes(entity, known_all, f"world.entities[{i}]"))
+
+    for i, text in enumerate(section.get("facts", [])):
+        if not isinstance(text, str):
+            raise KBInputError(f"knowledge.facts[{i}]: expected a string, got {text!r}")
+        try:
+            changes.append(kb.parse_fact(text))
+        except KBError as exc:
+            raise KBInputError(f"knowledge.facts[{i}]: {text!r}: {exc}") from None
+
+    words = section.get("words", {})
+    if not isinstance(words, Mapping):
+        raise KBInputError("knowledge.words: expected a table {target = [words]}")
+    for target, ws in words.items():
+        if isinstance(ws, str):
+            ws = [ws]
+        if not isinstance(ws, list) or not all(isinstance(w, str) and w for w in ws):
+            raise KBInputError(f"knowledge.words.{target}: expected a list of words")
+        for w in ws:
+            changes.append(Change.tell("lexical_reference", w, target))
+    return changes
+
+
+def load_knowledge(kb: KnowledgeBase, section: Mapping[str, Any], *,
+                   entities: Sequence[Mapping[str, Any]] = (),
+                   people: Sequence[Mapping[str, Any]] = ()) -> TransactionResult:
+    """Load the section into ``kb`` in one checked transaction.
+
+    Raises :class:`KBInputError` naming the field for bad input, and listing the
+    violations in words when the knowledge is inconsistent (then nothing is loaded).
+    """
+    changes = knowledge_changes(kb, section, entities=entities, people=people)
+    try:
+        result = kb.apply(changes)
+    except KBError as exc:
+        raise KBInputError(f"knowledge: {exc}") from None
+    if not result.committed:
+        raise KBInputError("knowledge: inconsistent: "
+                           + "; ".join(v.message for v in result.violations))
+    return result
+
+

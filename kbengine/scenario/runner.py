@@ -1,0 +1,140 @@
+"""The scenario runner: ``sandy run`` (shared/spec/scenario.md, shared/spec/cli.md).
+
+Plays each step on a :class:`~kbengine.agent.Robot` and checks the step's expectations
+against the robot's reply, grounding and first plan, its KB (read-only goals) and the
+simulated world (ground-truth facts).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kbengine.agent.robot import Robot, StepOutcome
+from kbengine.errors import KBError
+from kbengine.scenario.format import Scenario, Step
+
+__all__ = ["ScenarioReport", "StepReport", "check_expectations", "run_scenario"]
+
+
+@dataclass
+class StepReport:
+    """One step's outcome plus the expectations that did not hold."""
+
+    outcome: StepOutcome
+    unmet: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        """True when every expectation of the step held."""
+        return not self.unmet
+
+    def as_json(self) -> dict[str, Any]:
+        """The step as ``sandy run --json`` prints it."""
+        data = self.outcome.as_json()
+        data["failures"] = list(self.outcome.failures) + [f"expectation: {u}" for u in self.unmet]
+        data["passed"] = self.passed
+        return data
+
+
+@dataclass
+class ScenarioReport:
+    """A played scenario: its file, whether every expectation held, and its steps."""
+
+    file: str
+    name: str
+    steps: list[StepReport]
+    trace: str = ""
+
+    @property
+    def passed(self) -> bool:
+        """True when every step passed."""
+        return all(s.passed for s in self.steps)
+
+    def as_json(self) -> dict[str, Any]:
+        """The scenario as ``sandy run --json`` prints it."""
+        return {"file": self.file, "name": self.name, "passed": self.passed,
+                "steps": [s.as_json() for s in self.steps]}
+
+
+def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[str]:
+    """The expectations of ``step`` that do not hold, each said in words."""
+    expect: Mapping[str, Any] = step.expect
+    unmet: list[str] = []
+    if "status" in expect and outcome.status != expect["status"]:
+        unmet.append(f"status is {outcome.status!r}, expected {expect['status']!r}")
+    if "says" in expect and str(expect["says"]).lower() not in outcome.reply.lower():
+        unmet.append(f"reply {outcome.reply!r} does not contain {expect['says']!r}")
+    for role, entity in dict(expect.get("grounded", {})).items():
+        got = outcome.grounded.get(role)
+        if got != entity:
+            unmet.append(f"grounded {role} is {got!r}, expected {entity!r}")
+    if "plan" in expect:
+        want = [_norm(a) for a in expect["plan"]]
+        got = [_norm(a) for a in outcome.plan[: len(want)]]
+        if got != want:
+            unmet.append(f"plan begins {outcome.plan[: len(want)]}, expected {list(expect['plan'])}")
+    for goal in expect.get("kb", []):
+        if not _kb_holds(robot, goal):
+            unmet.append(f"kb: {goal} does not hold")
+    for goal in expect.get("kb_not", []):
+        if _kb_holds(robot, goal):
+            unmet.append(f"kb_not: {goal} holds")
+    for fact in expect.get("world", []):
+        if not robot.world.holds(fact):
+            unmet.append(f"world: {fact} does not hold")
+    for fact in expect.get("world_not", []):
+        if robot.world.holds(fact):
+            unmet.append(f"world_not: {fact} holds")
+    if "max_time" in expect and outcome.time > float(expect["max_time"]) + 1e-9:
+        unmet.append(f"took {outcome.time:.1f} s, expected at most {float(expect['max_time']):g} s")
+    return unmet
+
+
+def _norm(action: str) -> str:
+    return "".join(action.split())
+
+
+def _kb_holds(robot: Robot, goal: str) -> bool:
+    try:
+        return bool(robot.kb.ask_text(goal))
+    except KBError:
+        return False
+
+
+def run_scenario(
+    scenario: Scenario,
+    *,
+    out: Path | None = None,
+    narrate: Callable[[str], None] | None = None,
+    use_qsr: bool = True,
+) -> ScenarioReport:
+    """Play ``scenario`` from its initial state; write trace.jsonl, world.png and the
+    recorded perception events (events.jsonl, replayable with kbengine.semantic_map.phi_ism.replay)
+    into ``out``."""
+    trace = io.StringIO()
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "events.jsonl").unlink(missing_ok=True)
+    robot = Robot(scenario, narrate=narrate, trace=trace, use_qsr=use_qsr,
+                  event_log=out / "events.jsonl" if out is not None else None)
+    reports = []
+    for step in scenario.steps:
+        outcome = robot.do_step(step)
+        reports.append(StepReport(outcome, check_expectations(robot, step, outcome)))
+        if narrate:
+            for u in reports[-1].unmet:
+                narrate(f"  EXPECTATION NOT MET: {u}")
+    if robot._log is not None:
+        robot._log.close()
+    report = ScenarioReport(str(scenario.path or scenario.name), scenario.name, reports, trace.getvalue())
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "trace.jsonl").write_text(report.trace, encoding="utf-8")
+        import sim2d
+
+        sim2d.render_png(robot.world, out / "world.png")
+    return report

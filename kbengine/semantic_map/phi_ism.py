@@ -1,0 +1,457 @@
+"""Online incremental semantic mapping: phi_ISM of thesis Alg. 4 (Def. 4.6, 6.1.2).
+
+:func:`phi_ism` follows Alg. 4 step by step::
+
+    (R, M_{t-1}, P_{t-1}) <- SM_{t-1}
+    M_t <- align(R, M_t, M_{t-1})             perceptions into the map frame R
+    M_t <- M_t u M_{t-1}                      merge the raw data (range points hit cells)
+    {(L, M_s)_i}_t <- E_t
+    P_t <- generatePredicate(L_t, P_{t-1})    labels against class names and lexical refs
+    P_TMP <- P_t u P_{t-1}; consistent?       one KB transaction, checked by the reasoner
+        no: recovery (ask the user, or discard -- configurable); the KB is unchanged
+    P_{s,t} <- approximate(M_{s,t})           the map's approximation function
+    SM_t <- (R, M_t, P_t u P_{s,t})
+
+Each event is one KB transaction holding P_t *and* P_{s,t}: P_s facts (pose, extent,
+cells) cannot make the KB inconsistent, so checking them together with P_t is the same
+check as Alg. 4's, and a rejected event leaves the KB exactly as it was (nothing of it is
+committed) -- the semantic map's geometry M_s is updated only after the commit.
+
+generatePredicate (6.1.2: "string matching between the labels and the classes")
+    :func:`match_label` lower-cases the label, drops determiners, takes colour words as
+    properties (``the yellow platform`` -> ``color(E, yellow)``), and finds the longest
+    span of the remaining words that names an entity (``platform a`` -> ``platform_a``), a
+    class (``slotted screwdriver`` -> ``slotted_screwdriver``) or a lexical reference of
+    either (``kb.add_word``), trying singular forms of the last word (``screwdrivers``,
+    ``boxes``, ``shelves``). Words left over are reported, not guessed.
+
+Data association
+    an event refers to a known entity when it names it, when the source names it
+    (``event.entity``), or when a known entity of a compatible class (one a kind of the
+    other) has its M_s centroid within the association radius (nearest wins); an entity
+    recorded as lost (see below) of a compatible class is re-found by an observation of
+    that class anywhere, and so is an entity told to be on/in the thing the observation
+    lies on but never seen. A re-observed entity's old P_s, M_s and support relations are
+    retracted and replaced -- never duplicated.
+
+Support relations (optional, ``infer_support``)
+    an object whose centroid lies in the footprint of a larger known entity is
+    ``on`` it (``in`` it for container classes; ``at`` it for locations), replacing the
+    previous support, and a ``not_on``/``not_in`` for that support is withdrawn.
+
+Negative observations
+    an absence event (``events.absence_event("sd1", "platform_a")``) records
+    ``not_on(sd1, platform_a)`` (``not_in`` for containers), retracts the belief
+    ``on(sd1, platform_a)`` and, when the entity was believed there, its position: the
+    robot learns that the screwdriver is not on platform A. An absence naming a class with
+    no instance believed there changes nothing (UNMATCHED, nothing to ask).
+
+Every outcome is a :class:`MappingResult` value (ADDED, UPDATED, REJECTED, UNMATCHED,
+ASKED) with the entity, the facts told and retracted, the violations and the question.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
+
+import shapely
+
+from kbengine.errors import KBValueError
+from kbengine.kb.terms import Change, Var, is_name
+from kbengine.semantic_map.events import Event, EventLog, Perception
+from kbengine.semantic_map.facts import Fact, fact_of
+from kbengine.semantic_map.labels import COLOUR_WORDS, LabelMatch, label_words, match_label
+from kbengine.semantic_map.model import EntityGeometry, SemanticMap, fact_text
+
+if TYPE_CHECKING:
+    from kbengine.kb.engine import KnowledgeBase, Violation
+
+__all__ = [
+    "MappingConfig",
+    "MappingResult",
+    "MappingStatus",
+    "OnlineMapper",
+    "Recovery",
+    "phi_ism",
+    "process_event",
+    "replay",
+]
+
+#: Support relations an observation can replace (prolog/relations.pl support_relation/1, at/2).
+_SUPPORTS = ("on", "in", "held_by", "at")
+
+
+class MappingStatus(enum.Enum):
+    """The outcome of one event through phi_ISM."""
+
+    ADDED = "added"
+    """A new entity entered the semantic map."""
+    UPDATED = "updated"
+    """A known entity was updated (new position, new property, refined class, absence)."""
+    REJECTED = "rejected"
+    """The predicates were inconsistent with the map and were discarded; the KB is unchanged."""
+    UNMATCHED = "unmatched"
+    """The label matched no class, entity or word and was discarded; the KB is unchanged."""
+    ASKED = "asked"
+    """Inconsistent or unmatched, and the recovery is to ask the user: see ``question``."""
+
+
+class Recovery(enum.Enum):
+    """What phi_ISM does when an event is inconsistent or unmatched (Alg. 4 recovery)."""
+
+    ASK = "ask"
+    """Return a question for the user (status ASKED); the KB is unchanged."""
+    DISCARD = "discard"
+    """Discard the information (status REJECTED or UNMATCHED); the KB is unchanged."""
+
+
+@dataclass(frozen=True)
+class MappingConfig:
+    """Parameters of phi_ISM.
+
+    ``association_radius`` (metres; default: the semantic map's) gates data association;
+    ``infer_support`` adds on/in/at relations from geometry; ``container_classes`` are the
+    classes whose contents are ``in`` them; ``property_words`` maps words to property keys.
+    """
+
+    recovery: Recovery = Recovery.ASK
+    association_radius: float | None = None
+    infer_support: bool = True
+    container_classes: tuple[str, ...] = ("container",)
+    property_words: Mapping[str, str] = field(default_factory=lambda: dict.fromkeys(COLOUR_WORDS, "color"))
+
+
+@dataclass
+class MappingResult:
+    """What phi_ISM did with one event."""
+
+    status: MappingStatus
+    event: Event
+    entity: str | None = None
+    cls: str | None = None
+    facts: list[Fact] = field(default_factory=list)
+    retracted: list[Fact] = field(default_factory=list)
+    violations: list[Violation] = field(default_factory=list)
+    question: str | None = None
+    unknown_words: list[str] = field(default_factory=list)
+
+    @property
+    def committed(self) -> bool:
+        """True when the event changed the semantic map."""
+        return self.status in (MappingStatus.ADDED, MappingStatus.UPDATED)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready."""
+        return {
+            "status": self.status.value,
+            "label": self.event.label,
+            "entity": self.entity,
+            "class": self.cls,
+            "facts": [fact_text(f) for f in self.facts],
+            "retracted": [fact_text(f) for f in self.retracted],
+            "violations": [str(v) for v in self.violations],
+            "question": self.question,
+            "unknown_words": self.unknown_words,
+        }
+
+
+# --------------------------------------------------------------------------- phi_ISM
+
+
+def _compatible(kb: KnowledgeBase, a: str, b: str) -> bool:
+    return a == b or kb.kind_of(a, b) or kb.kind_of(b, a)
+
+
+def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match: LabelMatch, radius: float) -> str | None:
+    if event.entity is not None:
+        return event.entity
+    if match.entity is not None:
+        return match.entity
+    if match.cls is None or geometry is None or geometry.is_empty:
+        return None
+    c = geometry.centroid
+    seen: dict[str, bool] = {}  # class -> compatible, asked once per class
+    for name in sm.near((c.x, c.y), radius):
+        rec = sm.entities[name]
+        if rec.cls not in seen:
+            seen[rec.cls] = _compatible(sm.kb, rec.cls, match.cls)
+        if seen[rec.cls]:
+            return name
+    for name in sorted(sm.lost):
+        cls = sm.kb.class_of(name)
+        if cls is not None and _compatible(sm.kb, cls, match.cls):
+            return name
+    # an entity believed on/in the thing the observation lies on, whose M_s is unknown
+    # (knowledge told, never seen): seeing one of its class there is seeing it
+    for support in sm.containing((c.x, c.y)):
+        for rel in ("on", "in"):
+            for b in sm.kb.ask(rel, Var("E"), support):
+                name = str(b["E"])
+                cls = sm.kb.class_of(name)
+                if name not in sm.entities and cls is not None and _compatible(sm.kb, cls, match.cls):
+                    return name
+    return None
+
+
+def _support_of(sm: SemanticMap, name: str, geometry: shapely.Geometry, config: MappingConfig) -> tuple[str, str] | None:
+    """The relation and entity supporting ``name`` at ``geometry`` (smallest containing footprint)."""
+    kb = sm.kb
+    if geometry.is_empty:
+        return None
+    c = geometry.centroid
+    area = geometry.area
+    best: tuple[float, str] | None = None
+    for other in sm.containing((c.x, c.y)):
+        if other == name:
+            continue
+        other_area = sm.entities[other].geometry.area
+        if other_area <= max(area * 1.5, 1e-9):
+            continue
+        if best is None or other_area < best[0]:
+            best = (other_area, other)
+    if best is None:
+        return None
+    support = best[1]
+    types = set(kb.type_of(support))
+    if "location" in types:
+        return "at", support
+    if "connecting_architecture" in types:
+        return None
+    if types & set(config.container_classes):
+        return "in", support
+    return "on", support
+
+
+def _ask_or(config: MappingConfig, status: MappingStatus, result: MappingResult, question: str) -> MappingResult:
+    if config.recovery is Recovery.ASK:
+        result.status = MappingStatus.ASKED
+        result.question = question
+    else:
+        result.status = status
+    return result
+
+
+def _facts_of_changes(changes: Iterable[Change]) -> tuple[list[Fact], list[Fact]]:
+    """The net effect of effective changes: facts added, facts removed (a fact retracted and
+    told again in the same transaction is in neither)."""
+    told, gone = [], []
+    for c in changes:
+        (told if c.op == "tell" else gone).append(fact_of(c.pred, c.args))
+    both = {repr(f) for f in told} & {repr(f) for f in gone}
+    return [f for f in told if repr(f) not in both], [f for f in gone if repr(f) not in both]
+
+
+def _absence(sm: SemanticMap, event: Event, config: MappingConfig) -> MappingResult:
+    kb = sm.kb
+    place = str(event.absent_from)
+    result = MappingResult(MappingStatus.UNMATCHED, event)
+    if not kb.holds("instance", place):
+        return _ask_or(config, MappingStatus.UNMATCHED, result, f"I do not know {place.replace('_', ' ')}. Where did I look?")
+    match = match_label(kb, event.label, property_words=config.property_words)
+    if event.entity is not None:
+        targets = [event.entity]
+    elif match.entity is not None:
+        targets = [match.entity]
+    elif match.cls is not None:
+        believed = {b["E"] for rel in ("on", "in") for b in kb.ask(rel, Var("E"), place)}
+        targets = sorted(e for e in believed if kb.holds("type_of", e, match.cls))
+    else:
+        targets = []
+    result.cls = match.cls
+    if not targets and match.cls is not None:
+        return result  # no entity of that class was believed there: nothing to revise
+    if not targets:
+        what = event.label or "that"
+        return _ask_or(config, MappingStatus.UNMATCHED, result, f"What is {what}? I know nothing by that name.")
+    container = bool(set(kb.type_of(place)) & set(config.container_classes))
+    changes: list[Change] = []
+    lost: list[str] = []
+    for e in targets:
+        was_in = kb.holds("in", e, place)
+        was_on = kb.holds("on", e, place)
+        changes += [Change.retract("on", e, place), Change.retract("in", e, place)]
+        changes.append(Change.tell("not_in" if (was_in or (container and not was_on)) else "not_on", e, place))
+        rec = sm.entities.get(e)
+        place_rec = sm.entities.get(place)
+        located_there = was_in or was_on or (
+            rec is not None and place_rec is not None and place_rec.geometry.covers(rec.geometry.centroid)
+        )
+        if located_there:
+            changes += sm.ps_retractions(e)
+            lost.append(e)
+    res = _apply(kb, changes)
+    result.entity = targets[0]
+    if not res.committed:
+        result.violations = list(res.violations)
+        return _ask_or(config, MappingStatus.REJECTED, result, _question(event, res.violations))
+    for e in lost:
+        sm.drop_geometry(e)
+        sm.lost.add(e)
+    result.status = MappingStatus.UPDATED
+    result.facts, result.retracted = _facts_of_changes(res.changes)
+    return result
+
+
+def _apply(kb: KnowledgeBase, changes: Sequence[Change]) -> Any:
+    """kb.apply, with a malformed change (a bad name from a source) as a rolled-back result."""
+    from kbengine.kb.engine import TransactionResult, Violation
+
+    try:
+        return kb.apply(changes)
+    except KBValueError as exc:
+        return TransactionResult(False, (Violation("malformed", (), str(exc)),))
+
+
+def _question(event: Event, violations: Sequence[Any]) -> str:
+    why = "; ".join(str(v) for v in violations) or "it contradicts what I know"
+    return f"You said \"{event.label}\", but {why}. Which is right?"
+
+
+def process_event(sm: SemanticMap, event: Event, config: MappingConfig | None = None) -> MappingResult:
+    """phi_ISM for one event (Alg. 4 from ``generatePredicate`` on); see the module docstring."""
+    config = config or MappingConfig()
+    kb = sm.kb
+    if event.entity is not None and not is_name(event.entity):
+        from kbengine.kb.engine import Violation
+
+        why = Violation("malformed", (event.entity,), f"{event.entity!r} is not an entity name ([a-z][a-z0-9_]*)")
+        result = MappingResult(MappingStatus.REJECTED, event, violations=[why])
+        return _ask_or(config, MappingStatus.REJECTED, result, _question(event, [why]))
+    if event.absent_from is not None:
+        return _absence(sm, event, config)
+    # align: M_s into R
+    geometry = event.geometry
+    if geometry is not None and event.frame != sm.frame:
+        geometry = sm.frames.transform(event.frame, sm.frame).apply_geometry(geometry)
+    points = event.points
+    if points is not None and event.frame != sm.frame:
+        points = sm.frames.transform(event.frame, sm.frame).apply(points)
+    # generatePredicate(L_t, P_{t-1})
+    match = match_label(kb, event.label, property_words=config.property_words)
+    result = MappingResult(MappingStatus.UNMATCHED, event, cls=match.cls, unknown_words=list(match.unknown))
+    if event.entity is None and not match.matched:
+        what = " ".join(label_words(event.label)) or event.label
+        return _ask_or(config, MappingStatus.UNMATCHED, result, f"What is a {what}? I do not know that word.")
+    radius = config.association_radius if config.association_radius is not None else sm.association_radius
+    name = _associate(sm, event, geometry, match, radius)
+    new = name is None or not kb.holds("instance", name)
+    changes: list[Change] = []
+    cls = match.cls
+    if name is None:
+        if cls is None:
+            return _ask_or(config, MappingStatus.UNMATCHED, result, f"What kind of thing is {event.label}?")
+        name = sm.new_name(cls)
+    result.entity = name
+    if new:
+        if cls is None:
+            return _ask_or(config, MappingStatus.UNMATCHED, result, f"What kind of thing is {name.replace('_', ' ')}?")
+        changes.append(Change.tell("instance_of", name, cls))
+    elif cls is not None:
+        known = kb.class_of(name)
+        if known is None or (known != cls and not kb.kind_of(known, cls)):
+            if known is not None and kb.subclass_of(cls, known):  # a refinement: replace the class
+                changes.append(Change.retract("instance_of", name, known))
+            changes.append(Change.tell("instance_of", name, cls))
+    for key, value in match.properties:
+        changes.append(Change.tell(key, name, value))
+    # approximate(M_s) -> P_s, replacing the old P_s of a re-observed entity
+    has_geometry = geometry is not None and not geometry.is_empty
+    if has_geometry:
+        if not new:
+            changes += sm.ps_retractions(name)
+        changes += [Change.tell(f[0], *f[1:]) for f in sm.ps_facts(name, geometry, event.heading)]
+        if config.infer_support:
+            support = _support_of(sm, name, geometry, config)
+            if not new:
+                changes += [Change.retract(rel, name, Var("S")) for rel in _SUPPORTS]
+            if support is not None:
+                rel, place = support
+                if rel in ("on", "in"):
+                    changes += [Change.retract("not_on", name, place), Change.retract("not_in", name, place)]
+                changes.append(Change.tell(rel, name, place))
+    res = _apply(kb, changes)
+    if not res.committed:
+        result.violations = list(res.violations)
+        return _ask_or(config, MappingStatus.REJECTED, result, _question(event, res.violations))
+    # update SM_t: M_s after the commit
+    if has_geometry:
+        prev = sm.entities.get(name)
+        record_cls = kb.class_of(name) or cls or (prev.cls if prev else "thing")
+        sm.put_geometry(
+            EntityGeometry(name, record_cls, geometry, event.heading, points, event.source, event.time)
+        )
+    elif name in sm.entities:
+        rec = sm.entities[name]
+        sm.entities[name] = replace(rec, cls=kb.class_of(name) or rec.cls)
+    sm.lost.discard(name)
+    result.status = MappingStatus.ADDED if new else MappingStatus.UPDATED
+    result.cls = kb.class_of(name)
+    result.facts, result.retracted = _facts_of_changes(res.changes)
+    return result
+
+
+def phi_ism(
+    sm: SemanticMap,
+    events: Sequence[Event],
+    perceptions: Sequence[Perception] = (),
+    *,
+    config: MappingConfig | None = None,
+    log: EventLog | None = None,
+) -> list[MappingResult]:
+    """phi_ISM(M_t, E_t, SM_{t-1}) -> SM_t (thesis Def. 4.6, Alg. 4), updating ``sm`` in place.
+
+    Perceptions are aligned into R and merged into M; each event is then mapped in order
+    (:func:`process_event`). With ``log`` every perception and event is recorded first, so
+    the session replays to the same semantic map (:func:`replay` of ``events.read_log``).
+    """
+    for p in perceptions:
+        if log is not None:
+            log.record(p)
+        sm.merge_points(p.points, frame=p.frame)
+    results = []
+    for event in events:
+        if log is not None:
+            log.record(event)
+        results.append(process_event(sm, event, config))
+    return results
+
+
+def replay(
+    sm: SemanticMap, records: Iterable[Event | Perception], config: MappingConfig | None = None
+) -> list[MappingResult]:
+    """Map recorded perceptions and events again, in order, into ``sm``; one result per event."""
+    results = []
+    for item in records:
+        if isinstance(item, Perception):
+            sm.merge_points(item.points, frame=item.frame)
+        else:
+            results.append(process_event(sm, item, config))
+    return results
+
+
+@dataclass
+class OnlineMapper:
+    """A session of online semantic mapping (Alg. 1's ``SM_t <- phi_ISM(...)``) with an event log."""
+
+    sm: SemanticMap
+    config: MappingConfig = field(default_factory=MappingConfig)
+    log: EventLog | None = None
+
+    def step(self, events: Sequence[Event], perceptions: Sequence[Perception] = ()) -> list[MappingResult]:
+        """One time step of phi_ISM."""
+        return phi_ism(self.sm, events, perceptions, config=self.config, log=self.log)
+
+    def map(self, event: Event) -> MappingResult:
+        """One event."""
+        return self.step([event])[0]
+
+
+def summary(results: Sequence[MappingResult]) -> dict[str, int]:
+    """How many events ended in each status."""
+    out = {s.value: 0 for s in MappingStatus}
+    for r in results:
+        out[r.status.value] += 1
+    return out

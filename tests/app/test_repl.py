@@ -1,0 +1,148 @@
+"""The console (``sandy repl``): never crashes on a line, answers questions inline,
+persists the KB, and works through a real pseudo-terminal."""
+
+from __future__ import annotations
+
+import io
+import random
+import sys
+import time
+from pathlib import Path
+
+import pexpect
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from rich.console import Console
+
+from kbengine.app.repl import COMMANDS, Console_
+
+ROOT = Path(__file__).resolve().parents[2]
+SPATIAL = str(ROOT / "scenarios" / "spatial.toml")
+
+
+@pytest.fixture(scope="module")
+def console(tmp_path_factory: pytest.TempPathFactory) -> Console_:
+    out = Console(file=io.StringIO(), width=120, color_system=None)
+    return Console_(SPATIAL, out=out, kb_dir=None)
+
+
+def output_of(console: Console_) -> str:
+    stream = console.out.file
+    text = stream.getvalue()
+    stream.seek(0)
+    stream.truncate()
+    return text
+
+
+def test_help_lists_every_console_command(console: Console_) -> None:
+    assert console.handle(":help")
+    text = output_of(console)
+    for name in COMMANDS:
+        assert name in text
+
+
+def test_a_clarification_question_is_answered_on_the_next_line(console: Console_) -> None:
+    console.handle("go to the platform")
+    text = output_of(console)
+    assert "asked" in text and console.robot.pending is not None
+    console.handle("the one next to the wall")
+    text = output_of(console)
+    assert console.robot.pending is None
+    assert "done" in text
+    assert console.robot.world.holds("near(robot, platform_a)")
+
+
+def test_ctrl_c_interrupts_a_running_plan_and_the_console_goes_on(console: Console_,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    world = console.robot.world
+    real_step = world.step
+    calls = {"n": 0}
+
+    def step(dt: float) -> int:
+        calls["n"] += 1
+        if calls["n"] == 20:  # Ctrl-C arrives while the robot is on its way
+            raise KeyboardInterrupt
+        return real_step(dt)
+
+    monkeypatch.setattr(world, "step", step)
+    start = world.robot.pose
+    assert console.handle("go to platform c") is True
+    text = output_of(console)
+    assert "interrupted" in text
+    assert not world.holds("near(robot, platform_c)")
+    assert world.robot.pose != start  # it had started moving
+    assert console.robot.kb.is_consistent()
+    monkeypatch.setattr(world, "step", real_step)
+    console.handle("go to platform c")  # and the next command runs normally
+    assert world.holds("near(robot, platform_c)")
+
+
+def test_quit_ends_the_loop(console: Console_) -> None:
+    assert console.handle(":quit") is False
+
+
+LINES = st.one_of(
+    st.text(max_size=60),
+    st.sampled_from(list(COMMANDS)).flatmap(lambda c: st.text(max_size=20).map(lambda t: f"{c} {t}")),
+    st.sampled_from(["go to the", "bring me", ":point", ":ask foo(", ":kb )", "this is", "'", "\"", "\\"]),
+)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
+@given(line=LINES)
+def test_no_input_line_crashes_the_console(console: Console_, line: str) -> None:
+    if line.strip().split(" ")[0] in (":quit", ":q", ":exit", ":load"):
+        return
+    assert console.handle(line) is True
+    text = output_of(console)
+    assert "internal error" not in text, (line, text)
+
+
+@pytest.mark.slow
+def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
+    kb_dir = tmp_path / "kb"
+    env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": "dumb"}
+    child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
+                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+    child.expect("sandy> ")
+    rng = random.Random(7)  # fuzz through the terminal: random lines of words and symbols
+    pieces = ["go", "to", "the", "platform", "a", "bring", "me", ":kb", ":ask", "halt.", ")))", "'",
+              '"', "\\", ":point", "x,y", ":wait", "-1", "this", "is", "ünïcödé", "%", "\t", ":pnp"]
+    lines = ["", "))) halt.", ":ask halt", ":kb", "flurbish the zork", ":world", "\x1b[A"]
+    lines += [" ".join(rng.choice(pieces) for _ in range(rng.randint(1, 6))) for _ in range(25)]
+    for line in lines:
+        if line.startswith(("go", "bring")):
+            continue  # commands that run plans are tested below
+        child.sendline(line)
+        child.expect(["sandy> ", "answer> "])
+    assert child.isalive()
+    child.sendline("this is the red platform")  # a statement without pointing
+    child.expect("sandy> ")
+    child.sendline("go to the yellow platform next to the wall")
+    child.expect(r"done: Done\.", timeout=300)
+    child.expect("sandy> ")
+    child.sendline(":quit")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+    # the KB persisted: a new session resumes with the learned colour
+    child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
+                          cwd=str(ROOT), env=env, encoding="utf-8", timeout=120)
+    child.expect("resumed")
+    child.expect("sandy> ")
+    child.sendline(":ask color(platform_a, C)")
+    child.expect("C = yellow")
+    child.expect("sandy> ")
+    time.sleep(1.0)  # let the prompt take the terminal (raw mode) before ^D
+    child.sendcontrol("d")  # Ctrl-D leaves (sendcontrol ignores delaybeforesend)
+    child.expect("bye")
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 0
+
+
+def test_tab_completion_knows_names_classes_and_commands(console: Console_) -> None:
+    words = console.vocabulary()
+    for word in ("platform_a", "outer_wall", "platform", ":help", ":point", "go to"):
+        assert word in words
