@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kbengine.kb import Change, KnowledgeBase, Var
-from kbengine.terms import Text, quote, quote_all
+from kbengine.kb.terms import Text, quote, quote_all
 
 values = st.one_of(
     st.text(st.characters(codec="utf-8"), max_size=8),
