@@ -19,7 +19,6 @@ from planner.errors import (
     SnapshotError,
     UnknownEngineError,
 )
-from planner.goals import goals_for
 from planner.notation import format_action, format_fact, parse_action, parse_fact
 from planner.pddl_io import parse_plan, pddl_texts, read_pddl, read_plan, write_pddl
 from planner.snapshot import PLANNER_ROOTS, ROOT_TYPES, Snapshot
@@ -63,7 +62,6 @@ __all__ = [
     "check_actions",
     "format_action",
     "format_fact",
-    "goals_for",
     "parse_action",
     "parse_fact",
     "parse_plan",

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 import sim2d
-from kbengine.agent.base import RobotBase
+from kbengine.agent.base import RobotBase, world_holds
 from kbengine.kb.terms import Var
 
 __all__ = ["KBAction", "RegionPose", "SearchAction"]
@@ -69,9 +69,9 @@ class KBAction:
         world = self.robot.world
         if self.action_name in ("pick", "take_out") and not self.approached \
                 and world.has(args[0]) and world.has(args[1]) \
-                and world.holds(f"{'on' if self.action_name == 'pick' else 'in'}({args[0]}, {args[1]})") \
-                and world.holds(f"near(robot, {args[1]})") \
-                and not world.holds(f"near(robot, {args[0]})"):
+                and world_holds(world, ("on" if self.action_name == "pick" else "in", args[0], args[1])) \
+                and world_holds(world, ("near", "robot", args[1])) \
+                and not world_holds(world, ("near", "robot", args[0])):
             # (only when the object is there, in sight on the support the robot stands at;
             # elsewhere the manipulation fails honestly and the robot revises its beliefs)
             # the support is big (a table): step up to the object itself, at its afforded pose

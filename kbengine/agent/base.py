@@ -10,6 +10,7 @@ from typing import IO, Any
 
 import numpy as np
 
+import planner
 import qsr
 import sim2d
 from kbengine.agent.beliefs import Beliefs
@@ -17,7 +18,7 @@ from kbengine.kb.engine import KnowledgeBase
 from kbengine.language.lexicon import Lexicon
 from kbengine.scenario.format import Scenario
 
-__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact"]
+__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact", "world_holds"]
 
 #: Seconds of simulated time per control tick.
 TICK = 0.1
@@ -80,3 +81,12 @@ class RobotBase:
 def fmt_fact(fact: Iterable[Any]) -> str:
     pred, *args = tuple(fact)
     return f"{pred}({', '.join(str(a) for a in args)})"
+
+
+def world_holds(world: sim2d.World, fact: tuple[str, ...]) -> bool:
+    """Whether the world fact ``(predicate, *args)`` holds (written by :func:`planner.format_fact`).
+
+    Only execution monitoring and the runner ask the world (what a real robot's own sensors,
+    odometry and gripper would tell it); beliefs come from the KB.
+    """
+    return world.holds(planner.format_fact(fact))

@@ -9,9 +9,9 @@ from typing import Any
 import planner
 import planner.pnp as pnp
 from kbengine.agent.actions import KBAction
-from kbengine.agent.base import TICK, RobotBase, fmt_fact
+from kbengine.agent.base import TICK, RobotBase, fmt_fact, world_holds
 from kbengine.agent.goals import drop_implied
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.errors import KBError
 from kbengine.kb.terms import Var
 
@@ -52,7 +52,7 @@ class Execution(RobotBase):
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
-            return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
+            return CommandOutcome(CommandStatus.FAILED, reply, grounded=roles, failures=["no goal for this command"])
         first_plan: list[str] = []
         failures: list[str] = []
         deadline = self.world.time + COMMAND_TIME_LIMIT
@@ -64,11 +64,11 @@ class Execution(RobotBase):
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
                 reply = "I could not do it: " + (fails[-1] if fails else "no plan")
                 self.narrate(f"Sandy: {reply}")
-                return CommandOutcome("failed", reply, grounded=grounded, plan=first_plan, failures=failures)
+                return CommandOutcome(CommandStatus.FAILED, reply, grounded=grounded, plan=first_plan, failures=failures)
         grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
         reply = "Done."
         self.narrate("Sandy: done.")
-        return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+        return CommandOutcome(CommandStatus.DONE, reply, grounded=grounded, plan=first_plan, failures=failures)
 
     def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
@@ -168,11 +168,11 @@ class Execution(RobotBase):
         name, args = self._call(call)
         world = self.world
         if name == "goto":
-            ok = world.holds(f"near(robot, {args[0]})") if world.has(args[0]) else True
+            ok = world_holds(world, ("near", "robot", args[0])) if world.has(args[0]) else True
         elif name in ("pick", "take_out", "receive"):
-            ok = world.holds(f"holding(robot, {args[0]})")
+            ok = world_holds(world, ("holding", "robot", args[0]))
         elif name in ("place", "put_in", "handover"):
-            ok = not world.holds(f"holding(robot, {args[0]})")
+            ok = not world_holds(world, ("holding", "robot", args[0]))
         else:
             ok = True
         if not ok:
@@ -206,7 +206,7 @@ class Execution(RobotBase):
         if name in ("handover", "receive") and len(args) == 2:
             person = args[1]
             if person in self.world.people and not self.world.people[person].attention \
-                    and self.world.holds(f"near(robot, {person})") and "attention" not in notes:
+                    and world_holds(self.world, ("near", "robot", person)) and "attention" not in notes:
                 notes.add("attention")
                 front = "in front of" if self.world.in_front_of("robot", person) else "beside"
                 self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")

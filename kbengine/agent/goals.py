@@ -3,14 +3,14 @@ introduced as placeholders, and whether a goal is believed achieved."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import qsr
-from kbengine.agent.base import RobotBase, fmt_fact
+from kbengine.agent.base import RobotBase, fmt_fact, world_holds
 from kbengine.kb.terms import Var
 
-__all__ = ["Goals", "drop_implied"]
+__all__ = ["Goals", "drop_implied", "frame_goals"]
 
 
 class Goals(RobotBase):
@@ -25,10 +25,10 @@ class Goals(RobotBase):
             groups = dict(getattr(frame, "groups", {}) or {}) if grounded_frames else {}
             members = groups.get("Theme") or []
             if len(members) > 1:  # "the bottles": the same goal for each of them
-                frame_goals = []
+                member_goals = []
                 for member in members:
-                    frame_goals += self.goals_for(frame, {**roles, "Theme": member}, speaker)
-                goals.append(frame_goals)
+                    member_goals += self.goals_for(frame, {**roles, "Theme": member}, speaker)
+                goals.append(member_goals)
             else:
                 goals.append(self.goals_for(frame, roles, speaker))
         return [g for g in goals if g]
@@ -51,44 +51,9 @@ class Goals(RobotBase):
                 key = f"{name}.{role}"
                 if key in roles:
                     frame_roles[role] = roles[key]
-        theme = frame_roles.get("Theme")
-        goal = frame_roles.get("Goal")
-        person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
-        if name in ("Bringing", "Giving"):
-            if goal and self._is_area(goal):  # "take it to the bathroom": carry it there
-                return [("holding", theme), ("robot_at", goal)] if theme else []
-            if goal and goal not in self.world.people and goal != speaker:
-                return [self._placement_goal(theme, goal)] if theme else []
-            target = person or goal or speaker
-            return [("held_by", theme, target)] if theme and target else []
-        if name == "Placing":
-            if not (theme and goal):
-                return []
-            if self._is_area(goal):
-                return [("holding", theme), ("robot_at", goal)]
-            return [self._placement_goal(theme, goal)]
-        if name == "Taking":
-            return [("holding", theme)] if theme else []
-        if name == "Motion":
-            target = goal or frame_roles.get("Ground")
-            return [("robot_at", target)] if target else []
-        if name == "Cotheme":
-            target = frame_roles.get("Cotheme") or speaker
-            return [("followed", target)] if target else []
-        if name in ("Locating", "Inspecting"):
-            sought = frame_roles.get("Sought_entity") or theme
-            if not sought:
-                return []
-            where = frame_roles.get("Location") or frame_roles.get("Ground")
-            return [("robot_at", where)] if where else [("holding", sought)]
-        if name is None and theme:
-            return [("holding", theme)]
-        return []
-
-    def _placement_goal(self, theme: str, goal: str) -> tuple[str, ...]:
-        if self.beliefs.is_container(goal):
-            return ("in", theme, goal)
-        return ("on", theme, goal)
+        return frame_goals(name, frame_roles, speaker, is_area=self._is_area,
+                           is_container=self.beliefs.is_container,
+                           is_person=lambda n: n in self.world.people)
 
     def _is_area(self, name: str) -> bool:
         """A room or area (a location): things are brought *into* it, not put on it."""
@@ -106,14 +71,14 @@ class Goals(RobotBase):
             return self.kb.holds("held_by", args[0], "robot")
         if pred == "robot_at":
             if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
-                return self.world.holds(f"in_front_of(robot, {args[0]})")
+                return world_holds(self.world, ("in_front_of", "robot", args[0]))
             if args[0] in self._regions:
                 ground = self._true_region(args[0])
                 return ground is not None and qsr.evaluate(
                     self._regions[args[0]], self._robot_region(), [ground]).holds
             if self._is_area(args[0]):
-                return self.world.holds(f"at(robot, {args[0]})")
-            return self.world.holds(f"near(robot, {args[0]})")
+                return world_holds(self.world, ("at", "robot", args[0]))
+            return world_holds(self.world, ("near", "robot", args[0]))
         if pred == "followed":
             return args[0] in self._followed
         return self.kb.holds(pred, *args)
@@ -130,3 +95,50 @@ def drop_implied(goals_by_frame: list[list[tuple[str, ...]]]) -> list[list[tuple
         if kept:
             out.append(kept)
     return out
+
+
+def frame_goals(name: str | None, frame_roles: Mapping[str, str], speaker: str | None, *,
+                is_area: Callable[[str], bool], is_container: Callable[[str], bool],
+                is_person: Callable[[str], bool]) -> list[tuple[str, ...]]:
+    """The planning goal facts of one grounded frame (thesis 6.2.2: a grounded command becomes
+    a planning goal); the frame's name decides the goal's shape, ``[]`` when it has none.
+
+    Bringing or giving to a person gives ``held_by`` (the speaker when no one is named), to
+    a room or area ``holding`` then ``robot_at``, onto a thing ``in`` a container or ``on``
+    it; Placing the same without a person; Taking ``holding``; Motion ``robot_at``;
+    following (Cotheme) ``followed``; Locating ``robot_at`` the place given, else ``holding``.
+    """
+    theme = frame_roles.get("Theme")
+    goal = frame_roles.get("Goal")
+    person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
+    if name in ("Bringing", "Giving"):
+        if goal and is_area(goal):  # "take it to the bathroom": carry it there
+            return [("holding", theme), ("robot_at", goal)] if theme else []
+        if goal and not is_person(goal) and goal != speaker:
+            return [("in" if is_container(goal) else "on", theme, goal)] if theme else []
+        target = person or goal or speaker
+        return [("held_by", theme, target)] if theme and target else []
+    if name == "Placing":
+        if not (theme and goal):
+            return []
+        if is_area(goal):
+            return [("holding", theme), ("robot_at", goal)]
+        return [("in" if is_container(goal) else "on", theme, goal)]
+    if name == "Taking":
+        return [("holding", theme)] if theme else []
+    if name == "Motion":
+        target = goal or frame_roles.get("Ground")
+        return [("robot_at", target)] if target else []
+    if name == "Cotheme":
+        target = frame_roles.get("Cotheme") or speaker
+        return [("followed", target)] if target else []
+    if name in ("Locating", "Inspecting"):
+        sought = frame_roles.get("Sought_entity") or theme
+        if not sought:
+            return []
+        where = frame_roles.get("Location") or frame_roles.get("Ground")
+        return [("robot_at", where)] if where else [("holding", sought)]
+    if name is None and theme:
+        return [("holding", theme)]
+    return []
+

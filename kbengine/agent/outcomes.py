@@ -5,14 +5,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["CommandOutcome", "StepOutcome"]
+from kbengine.scenario.format import CommandStatus
+
+__all__ = ["CommandOutcome", "CommandStatus", "StepOutcome"]
 
 
 @dataclass
 class CommandOutcome:
     """What became of one command: the step status plus what the runner reports."""
 
-    status: str
+    status: CommandStatus
     reply: str
     grounded: dict[str, str] = field(default_factory=dict)
     plan: list[str] = field(default_factory=list)
@@ -24,7 +26,7 @@ class StepOutcome:
     """The result of one scenario step (shared/spec/cli.md, ``sandy run --json``)."""
 
     index: int
-    status: str
+    status: CommandStatus
     reply: str
     grounded: dict[str, str]
     plan: list[str]
@@ -35,7 +37,7 @@ class StepOutcome:
         """The step as the runner's JSON document shows it."""
         return {
             "index": self.index,
-            "status": self.status,
+            "status": str(self.status),
             "reply": self.reply,
             "grounded": dict(self.grounded),
             "plan": list(self.plan),

@@ -9,7 +9,7 @@ from typing import Any
 import qsr
 from kbengine.agent.base import RobotBase, fmt_fact
 from kbengine.agent.beliefs import CONTAINER_CLASSES
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.kb.terms import Var
 from kbengine.language.lexicon import Lexicon
 
@@ -107,12 +107,12 @@ class Perception(RobotBase):
         detection = self.world.segment_at(spot)
         self.narrate(f"{speaker or 'someone'} points at ({spot[0]:.2f}, {spot[1]:.2f}) and says: {heard!r}")
         if detection is None:
-            return CommandOutcome("failed", "I see nothing where you point.", failures=["nothing segmented"])
+            return CommandOutcome(CommandStatus.FAILED, "I see nothing where you point.", failures=["nothing segmented"])
         shape = footprint(detection.center, detection.size, detection.heading)
         event = speech_pointing_event(self._semantic_map(), heard, shape, spot=spot, time=self.world.time,
                                       heading=detection.heading)
         if event is None:
-            return CommandOutcome("not_understood", "I did not catch what it is.")
+            return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, "I did not catch what it is.")
         if detection.truth:  # the simulator's data association: the segment is that entity
             from dataclasses import replace as _replace
 
@@ -144,7 +144,7 @@ class Perception(RobotBase):
         self.narrate(f"Sandy looks around: {len(detections)} things in view, "
                      f"{len(events)} of classes it knows")
         if not events:
-            return CommandOutcome("done", "I see nothing new that I know.")
+            return CommandOutcome(CommandStatus.DONE, "I see nothing new that I know.")
         for e in events:
             self.trace.write("event", self.world.time, label=e.label, source=e.source, entity=e.entity)
         return self._mapping_outcome(self._map_events(events))
@@ -190,10 +190,10 @@ class Perception(RobotBase):
                              + (f" (unknown: {', '.join(r.unknown_words)})" if r.unknown_words else ""))
         if learned:
             names = ", ".join(sorted({str(r.entity) for r in learned}))
-            return CommandOutcome("learned", f"I see. Now I know {names}.")
+            return CommandOutcome(CommandStatus.LEARNED, f"I see. Now I know {names}.")
         if rejected:
             why = "; ".join(getattr(v, "message", str(v)) for r in rejected for v in r.violations)
-            return CommandOutcome("rejected", f"That contradicts what I know: {why}")
+            return CommandOutcome(CommandStatus.REJECTED, f"That contradicts what I know: {why}")
         words = ", ".join(w for r in unmatched for w in r.unknown_words)
-        return CommandOutcome("not_understood", f"I do not know what that is{': ' + words if words else '.'}")
+        return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, f"I do not know what that is{': ' + words if words else '.'}")
 

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import sim2d
-from kbengine.agent.base import RobotBase
+from kbengine.agent.base import RobotBase, world_holds
 from kbengine.kb.terms import Var
 
 __all__ = ["Revision"]
@@ -90,7 +90,7 @@ class Revision(RobotBase):
         place_region = self.geometry.get(place) or self._true_region(place)
         detections = list(self.world.camera(self.rng))
         if self.world.has(place) and self.world.entity(place).is_container \
-                and self.world.holds(f"near(robot, {place})"):
+                and world_holds(self.world, ("near", "robot", place)):
             # at a container the robot looks inside: what it holds is seen too
             for name in self.world.contents(place):
                 ent = self.world.entity(name)

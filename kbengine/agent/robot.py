@@ -23,11 +23,11 @@ import planner
 import planner.pnp as pnp
 import qsr
 import sim2d
-from kbengine.agent.base import TICK, Pending, Trace
+from kbengine.agent.base import TICK, Pending, Trace, world_holds
 from kbengine.agent.beliefs import Beliefs
 from kbengine.agent.execution import Execution
 from kbengine.agent.goals import Goals
-from kbengine.agent.outcomes import CommandOutcome, StepOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus, StepOutcome
 from kbengine.agent.perception import Perception
 from kbengine.agent.planning_snapshot import build as build_snapshot
 from kbengine.agent.revision import Revision
@@ -156,7 +156,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             out = self.change(step.value)
         elif step.kind == "wait":
             self.wait(float(step.value))
-            out = CommandOutcome("done", f"waited {float(step.value):g} s")
+            out = CommandOutcome(CommandStatus.DONE, f"waited {float(step.value):g} s")
         else:  # pragma: no cover - the scenario loader rejects other kinds
             raise KBError(f"unknown step kind {step.kind}")
         grounded = {role: self.alias.get(name, name) for role, name in out.grounded.items()}
@@ -190,11 +190,11 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             text = (f"(unseen) {change['person']} will {'pay' if change['attention'] else 'stop paying'} "
                     f"attention{f' in {after:g} s' if after else ''}")
         self.narrate(text)
-        return CommandOutcome("done", text)
+        return CommandOutcome(CommandStatus.DONE, text)
 
     def snapshot(self) -> planner.Snapshot:
         """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
-        return build_snapshot(self.beliefs, near=lambda n: self.world.holds(f"near(robot, {n})"))
+        return build_snapshot(self.beliefs, near=lambda n: world_holds(self.world, ("near", "robot", n)))
 
     def write_artifacts(self, out: Path) -> list[Path]:
         """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""

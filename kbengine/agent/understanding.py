@@ -8,10 +8,11 @@ from typing import Any
 import planner
 import planner.pnp as pnp
 from kbengine.agent.base import Pending, RobotBase, fmt_fact
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.language import grounding as grounding_mod
+from kbengine.language.grounding import GroundingResult, GroundingStatus
 from kbengine.language.lexicon import Lexicon
-from kbengine.language.parser import parse
+from kbengine.language.parser import ParseResult, parse
 
 __all__ = ["Understanding", "explanation_lines"]
 
@@ -87,51 +88,47 @@ class Understanding(RobotBase):
                                          lexicon=self.lexicon, use_qsr=self.use_qsr)
         return self._after_grounding(result, pending.parse, pending.speaker, pending.utterance)
 
-    def _understand(self, parsed: Any, *, speaker: str | None, utterance: str) -> CommandOutcome:
+    def _understand(self, parsed: ParseResult, *, speaker: str | None, utterance: str) -> CommandOutcome:
         self._refresh_dynamic_geometry()
         result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         return self._after_grounding(result, parsed, speaker, utterance)
 
-    def _after_grounding(self, result: Any, parsed: Any, speaker: str | None, utterance: str) -> CommandOutcome:
+    def _after_grounding(self, result: GroundingResult, parsed: ParseResult, speaker: str | None,
+                         utterance: str) -> CommandOutcome:
         self.last_grounding = result
-        status = result.status.value if hasattr(result.status, "value") else str(result.status)
-        status = status.lower()
+        status = GroundingStatus(result.status)
         roles = dict(result.roles)
         for line in explanation_lines(result):
             self.narrate("  " + line)
-        if status == "ambiguous":
+        if status is GroundingStatus.AMBIGUOUS:
             self.pending = Pending(result, parsed, speaker, utterance)
             question = result.question or "Which one do you mean?"
             self.narrate(f"Sandy asks: {question}")
-            return CommandOutcome("asked", question, grounded=roles)
-        if status == "unknown" and getattr(parsed, "unknown_words", None) and not result.learned:
-            status = "not_understood"  # a word nobody knows: say which, do nothing
-        if status == "not_understood":
-            reply = getattr(result, "message", None) or "Sorry, I did not understand."
+            return CommandOutcome(CommandStatus.ASKED, question, grounded=roles)
+        if status is GroundingStatus.UNKNOWN and parsed.unknown_words and not result.learned:
+            status = GroundingStatus.NOT_UNDERSTOOD  # a word nobody knows: say which, do nothing
+        if status is GroundingStatus.NOT_UNDERSTOOD:
+            reply = result.message or "Sorry, I did not understand."
             self.narrate(f"Sandy: {reply}")
-            return CommandOutcome("not_understood", reply)
-        if status in ("inconsistent", "unsupported"):
-            reply = getattr(result, "message", None) or (
-                "I cannot do that." if status == "unsupported" else "That contradicts what I know.")
+            return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, reply)
+        if status in (GroundingStatus.INCONSISTENT, GroundingStatus.UNSUPPORTED):
+            reply = result.message or (
+                "I cannot do that." if status is GroundingStatus.UNSUPPORTED else "That contradicts what I know.")
             self.narrate(f"Sandy: {reply}")
-            return CommandOutcome("rejected", reply, grounded=roles)
+            return CommandOutcome(CommandStatus.REJECTED, reply, grounded=roles)
         if result.learned:
             self.narrate("Sandy learns: " + ", ".join(fmt_fact(f) for f in result.learned))
-        frames = list(getattr(parsed, "frames", []) or [])
-        is_statement = getattr(result, "is_statement", None)
-        if is_statement is None:
-            is_statement = bool(frames) and all(
-                getattr(f, "frame", getattr(f, "name", "")) == "Being_located" for f in frames)
-        if is_statement or (status == "unknown" and result.learned and not roles):
+        frames = list(parsed.frames)
+        if result.is_statement or (status is GroundingStatus.UNKNOWN and result.learned and not roles):
             reply = "I see. " + ("I learned: " + ", ".join(fmt_fact(f) for f in result.learned)
                                  if result.learned else "I knew that already.")
             self.narrate(f"Sandy: {reply}")
-            return CommandOutcome("learned", reply, grounded=roles)
-        if status == "unknown" and not roles:
-            reply = getattr(result, "message", None) or "I do not know what you mean."
+            return CommandOutcome(CommandStatus.LEARNED, reply, grounded=roles)
+        if status is GroundingStatus.UNKNOWN and not roles:
+            reply = result.message or "I do not know what you mean."
             self.narrate(f"Sandy: {reply}")
-            return CommandOutcome("failed", reply)
+            return CommandOutcome(CommandStatus.FAILED, reply)
         return self.execute(result, frames, speaker)
 
     def plan_only(self, text: str, *, speaker: str | None) -> dict[str, Any]:
@@ -146,8 +143,7 @@ class Understanding(RobotBase):
         result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         out: dict[str, Any] = {"parse": parsed, "grounding": result, "goals": [], "plan": None, "net": None}
-        status = getattr(result.status, "value", str(result.status)).lower()
-        if status not in ("grounded", "unknown") or not result.roles:
+        if result.status not in (GroundingStatus.GROUNDED, GroundingStatus.UNKNOWN) or not result.roles:
             return out
         self._introduce_hypotheticals(dict(getattr(result, "hypothetical", {}) or {}))
         goals = [g for gs in self._goals_of_result(result, list(parsed.frames), speaker) for g in gs]

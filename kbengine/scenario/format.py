@@ -13,6 +13,7 @@ is never half-run: :func:`load_scenario` collects every problem it finds and rai
 
 from __future__ import annotations
 
+import enum
 import re
 import tomllib
 from collections.abc import Iterable, Mapping
@@ -26,6 +27,7 @@ __all__ = [
     "ACTION_KEYS",
     "EXPECT_KEYS",
     "STEP_STATUSES",
+    "CommandStatus",
     "Scenario",
     "Step",
     "load_scenario",
@@ -41,7 +43,29 @@ STEP_EXTRA_KEYS = ("by", "point", "expect")
 #: Expectation keys (spec "Expectations").
 EXPECT_KEYS = ("status", "says", "grounded", "plan", "kb", "kb_not", "world", "world_not", "max_time")
 #: The values of ``expect.status``.
-STEP_STATUSES = ("done", "failed", "asked", "learned", "rejected", "not_understood")
+
+
+class CommandStatus(enum.StrEnum):
+    """How a step of the robot ended (spec/scenario.md ``status``; ``sandy run --json``)."""
+
+    DONE = "done"
+    """The command's goal was reached (or the step needed no goal: a wait, a change)."""
+    FAILED = "failed"
+    """The robot tried and could not: no goal, no plan, or the plan failed (``failures`` say why)."""
+    ASKED = "asked"
+    """A clarification question is pending (an ambiguous reference); the reply is the question."""
+    ANSWERED = "answered"
+    """A question of the person's was answered from the map; the answer is the reply."""
+    LEARNED = "learned"
+    """Knowledge was added: a statement, a labelled object, a recognised one."""
+    REJECTED = "rejected"
+    """Inconsistent with the KB or outside the robot's repertoire, with the reason said."""
+    NOT_UNDERSTOOD = "not_understood"
+    """The utterance or the label could not be read (the unknown words are said)."""
+
+
+#: The step statuses a scenario may expect (the values of :class:`CommandStatus`).
+STEP_STATUSES = tuple(CommandStatus)
 
 KNOWLEDGE_KEYS = ("classes", "known", "facts", "words")
 TOP_KEYS = ("name", "seed", "world", "knowledge", "steps", "description")

@@ -65,7 +65,7 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
     expect: Mapping[str, Any] = step.expect
     unmet: list[str] = []
     if "status" in expect and outcome.status != expect["status"]:
-        unmet.append(f"status is {outcome.status!r}, expected {expect['status']!r}")
+        unmet.append(f"status is {str(outcome.status)!r}, expected {expect['status']!r}")
     if "says" in expect and str(expect["says"]).lower() not in outcome.reply.lower():
         unmet.append(f"reply {outcome.reply!r} does not contain {expect['says']!r}")
     for role, entity in dict(expect.get("grounded", {})).items():

@@ -7,7 +7,7 @@ import importlib
 
 import pytest
 
-MODULES = ["planner", "planner.goals", "planner.notation", "planner.snapshot", "planner.pddl_io",
+MODULES = ["planner", "planner.notation", "planner.snapshot", "planner.pddl_io",
            "planner.simplify", "planner.solve"]
 
 

@@ -24,7 +24,7 @@ __all__ = [
 ]
 
 
-class GroundingStatus(enum.Enum):
+class GroundingStatus(enum.StrEnum):
     """The outcome of grounding a command (Alg. 5)."""
 
     GROUNDED = "grounded"
