@@ -7,11 +7,19 @@ talks to SWI-Prolog), :mod:`~kbengine.semantic_map` (SM = (R, M, P)),
 REPL, demo) and :mod:`~kbengine.experiments`.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("sandy")
-except PackageNotFoundError:  # a source tree that was never installed
-    __version__ = "0.1.0"
-
 __all__ = ["__version__"]
+
+
+def __getattr__(name: str) -> str:
+    """``__version__``, read from the installed package's metadata when first asked:
+    importing importlib.metadata costs more than the rest of ``sandy --help``."""
+    if name != "__version__":
+        raise AttributeError(f"module 'kbengine' has no attribute {name!r}")
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        found = version("sandy")
+    except PackageNotFoundError:  # a source tree that was never installed
+        found = "0.1.0"
+    globals()["__version__"] = found
+    return found

@@ -3,28 +3,63 @@
 Every subcommand lives in a module of :mod:`kbengine.app.commands` exposing
 ``register(subparsers)``; the handler it sets returns an exit code: 0 success, 1 the work
 ran and its checks failed, 2 invalid input or usage.
+
+Start-up is kept short: :data:`COMMANDS` knows each command's name, help and module, so
+``sandy --help`` imports no command module, and ``sandy NAME ...`` imports only the module
+of NAME (which imports its implementation only when its handler runs). A test checks that
+the table says what the modules register. ``sandy --version`` prints
+``kbengine.__version__``. A closed pipe (``sandy ... | head``) ends every command quietly,
+handled once here.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from kbengine.errors import KBError
 
-#: The command modules, in the order ``sandy --help`` lists them.
-COMMAND_MODULES = (
-    "kbengine.app.commands.robot",  # demo, run, repl
-    "kbengine.app.commands.understand",  # parse, ground
-    "kbengine.app.commands.plan",  # plan
-    "kbengine.app.commands.qsr",  # qsr
-    "kbengine.app.commands.pnp",  # pnp check|run|compile
-    "kbengine.app.commands.map",  # map info|abstract|compare
-    "kbengine.app.commands.kb",  # kb export|import
-    "kbengine.app.commands.experiment",  # experiment NAME
+__all__ = ["COMMANDS", "Command", "build_parser", "main", "not_yet"]
+
+
+@dataclass(frozen=True)
+class Command:
+    """A subcommand as ``sandy --help`` lists it, and the module that registers it."""
+
+    name: str
+    module: str
+    help: str
+
+
+_ROBOT = "kbengine.app.commands.robot"
+_UNDERSTAND = "kbengine.app.commands.understand"
+
+#: The subcommands, in the order ``sandy --help`` lists them (a module's commands together).
+COMMANDS = (
+    Command("demo", _ROBOT,
+            "play the bundled Sandy scenario (thesis 1.1) with a narrated transcript"),
+    Command("run", _ROBOT, "play scenario files and check their expectations"),
+    Command("repl", _ROBOT, "the interactive console"),
+    Command("parse", _UNDERSTAND, "parse an utterance into frames"),
+    Command("ground", _UNDERSTAND, "parse and ground an utterance in a scenario"),
+    Command("plan", "kbengine.app.commands.plan",
+            "ground, plan and compile a command; nothing executed"),
+    Command("qsr", "kbengine.app.commands.qsr",
+            "qualitative spatial relations of a scene or a QSRlib CSV trace"),
+    Command("pnp", "kbengine.app.commands.pnp", "Petri Net Plans: check, run and compile"),
+    Command("map", "kbengine.app.commands.map",
+            "ROS maps, spatial abstractions, semantic map comparison"),
+    Command("kb", "kbengine.app.commands.kb", "export or import the knowledge base as RDF"),
+    Command("experiment", "kbengine.app.commands.experiment",
+            "reproduce an experiment of the thesis"),
 )
+
+#: The command modules, in the order ``sandy --help`` lists their commands.
+COMMAND_MODULES = tuple(dict.fromkeys(command.module for command in COMMANDS))
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,19 +69,67 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every registered subcommand."""
+class _Version(argparse.Action):
+    """``--version``: print ``kbengine.__version__`` (read only when asked) and exit 0."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
+        super().__init__(option_strings, dest, nargs=0, help="print the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: object) -> None:
+        import kbengine
+
+        print(f"sandy {kbengine.__version__}")
+        parser.exit()
+
+
+def build_parser(command: str | None = None, *, full: bool = False) -> argparse.ArgumentParser:
+    """The argument parser: every command's name and help; the arguments of ``command``
+    (its module imported), or of every command with ``full``."""
     parser = _Parser(prog="sandy", description="Sandy: a knowledge engine for service robots.")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for name in COMMAND_MODULES:
-        importlib.import_module(name).register(sub)
+    wanted = {entry.module for entry in COMMANDS if full or entry.name == command}
+    registered: set[str] = set()
+    for entry in COMMANDS:
+        if entry.module not in wanted:
+            sub.add_parser(entry.name, help=entry.help, add_help=False)
+        elif entry.module not in registered:  # the module registers all its commands
+            registered.add(entry.module)
+            importlib.import_module(entry.module).register(sub)
     return parser
 
 
+def _command_of(argv: Sequence[str]) -> str | None:
+    """The subcommand named on the command line (the first word that is not an option)."""
+    return next((word for word in argv if not word.startswith("-")), None)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null, so that flushing it at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # no real stdout: nothing left to silence
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the console script; returns the exit code."""
-    parser = build_parser()
-    args = parser.parse_args(list(argv) if argv is not None else None)
+    """Entry point of the console script; returns the exit code.
+
+    A closed pipe on stdout (the reader went away) ends the command quietly with 0: what
+    it wrote was read as far as the reader wanted.
+    """
+    try:
+        return _run(list(sys.argv[1:] if argv is None else argv))
+    except BrokenPipeError:
+        _silence_stdout()
+        return 0
+
+
+def _run(argv: list[str]) -> int:
+    parser = build_parser(_command_of(argv))
+    args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2

@@ -1,0 +1,64 @@
+"""The ``sandy`` entry point: the lazy command table, --version, a closed pipe."""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+
+import kbengine
+from kbengine.app import cli
+
+
+def _subcommands(parser: argparse.ArgumentParser) -> dict[str, tuple[str | None, argparse.ArgumentParser]]:
+    action = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    helps = {choice.dest: choice.help for choice in action._choices_actions}
+    return {name: (helps.get(name), sub) for name, sub in action.choices.items()}
+
+
+def test_the_command_table_says_what_the_modules_register() -> None:
+    full = _subcommands(cli.build_parser(full=True))
+    assert [c.name for c in cli.COMMANDS] == list(full)
+    for command in cli.COMMANDS:
+        assert full[command.name][0] == command.help, command.name
+
+
+def test_the_parser_for_one_command_has_that_commands_arguments() -> None:
+    lazy = _subcommands(cli.build_parser("ground"))
+    full = _subcommands(cli.build_parser(full=True))
+    assert lazy["ground"][1].format_help() == full["ground"][1].format_help()
+    assert [name for name, (help_, _) in lazy.items()] == [c.name for c in cli.COMMANDS]
+
+
+def _python(code: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+
+
+def test_help_imports_no_command_module() -> None:
+    code = ("import sys, contextlib, io\n"
+            "from kbengine.app import cli\n"
+            "with contextlib.suppress(SystemExit), contextlib.redirect_stdout(io.StringIO()):\n"
+            "    cli.main(['--help'])\n"
+            "print(sorted(m for m in sys.modules if m.startswith(('kbengine.app.commands', "
+            "'numpy', 'shapely', 'importlib.metadata', 'planner', 'qsr', 'sim2d'))))")
+    assert _python(code).stdout.strip() == "[]"
+
+
+def test_version_prints_the_package_version() -> None:
+    result = subprocess.run([sys.executable, "-m", "kbengine", "--version"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0
+    assert result.stdout.strip() == f"sandy {kbengine.__version__}"
+
+
+def test_a_closed_pipe_ends_a_command_quietly() -> None:
+    for args in (["--help"], ["parse", "bring me the screwdriver", "--json"]):
+        # a reader that went away: every write to stdout fails with EPIPE
+        reader = subprocess.Popen([sys.executable, "-c", "pass"], stdin=subprocess.PIPE)
+        reader.wait()
+        writer = subprocess.run([sys.executable, "-m", "kbengine", *args],
+                                stdout=reader.stdin, stderr=subprocess.PIPE, text=True)
+        reader.stdin.close()
+        assert writer.returncode == 0, writer.stderr
+        assert writer.stderr == "", args
