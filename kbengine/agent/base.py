@@ -11,12 +11,17 @@ from typing import IO, Any
 import numpy as np
 
 import planner
+import planner.pnp as pnp
 import qsr
 import sim2d
 from kbengine.agent.beliefs import Beliefs
 from kbengine.kb.engine import KnowledgeBase
+from kbengine.language.grounding.result import GroundingResult
 from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import ParseResult
 from kbengine.scenario.format import Scenario
+from kbengine.semantic_map.events import EventLog
+from kbengine.semantic_map.model import SemanticMap
 
 __all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact", "world_holds"]
 
@@ -41,8 +46,8 @@ class Trace:
 class Pending:
     """A clarification question waiting for the person's answer."""
 
-    result: Any
-    parse: Any
+    result: GroundingResult
+    parse: ParseResult
     speaker: str | None
     utterance: str
 
@@ -62,16 +67,16 @@ class RobotBase:
     geometry: dict[str, qsr.Region]
     beliefs: Beliefs
     lexicon: Lexicon
-    smap: Any
+    smap: SemanticMap | None
     event_log: Path | None
     pending: Pending | None
     alias: dict[str, str]
     plans: list[list[str]]
-    last_net: Any
-    last_snapshot: Any
+    last_net: pnp.PetriNetPlan | None
+    last_snapshot: planner.Snapshot | None
     last_goals: list[tuple[str, ...]]
-    last_grounding: Any
-    _log: Any
+    last_grounding: GroundingResult | None
+    _log: EventLog | None
     _speaker: str | None
     _failure: str | None
     _regions: dict[str, str]

@@ -14,6 +14,8 @@ from kbengine.agent.goals import drop_implied
 from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.errors import KBError
 from kbengine.kb.terms import Var
+from kbengine.language.grounding.result import GroundingResult
+from kbengine.language.parser import Frame
 
 __all__ = ["Execution"]
 
@@ -41,7 +43,7 @@ class Execution(RobotBase):
     #: near, hand full -- say nothing about where it is).
     ABSENCE_FAILURES = (None, "object_missing", "not_found")
 
-    def execute(self, result: Any, frames: Sequence[Any], speaker: str | None) -> CommandOutcome:
+    def execute(self, result: GroundingResult, frames: Sequence[Frame], speaker: str | None) -> CommandOutcome:
         """Plan the grounded command and run its Petri Net Plan in the world, replanning on failure."""
         roles = dict(result.roles)
         hypothetical = dict(getattr(result, "hypothetical", {}) or {})
@@ -113,7 +115,7 @@ class Execution(RobotBase):
             self.narrate(f"Sandy replans from what it knows now ({failure})")
         return "failed", first, failures + ["too many replans"]
 
-    def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
+    def _run_net(self, net: pnp.PetriNetPlan, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
         self._speaker = speaker
         executor = pnp.Executor(net, self._make_action, self._condition,

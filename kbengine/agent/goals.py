@@ -4,11 +4,12 @@ introduced as placeholders, and whether a goal is believed achieved."""
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
 
 import qsr
 from kbengine.agent.base import RobotBase, fmt_fact, world_holds
 from kbengine.kb.terms import Var
+from kbengine.language.grounding.result import GroundedFrame, GroundingResult
+from kbengine.language.parser import Frame
 
 __all__ = ["Goals", "drop_implied", "frame_goals"]
 
@@ -16,7 +17,7 @@ __all__ = ["Goals", "drop_implied", "frame_goals"]
 class Goals(RobotBase):
     """The robot's goals (a part of :class:`kbengine.agent.Robot`)."""
 
-    def _goals_of_result(self, result: Any, frames: Sequence[Any], speaker: str | None) -> list[list[tuple[str, ...]]]:
+    def _goals_of_result(self, result: GroundingResult, frames: Sequence[Frame], speaker: str | None) -> list[list[tuple[str, ...]]]:
         """One goal list per grounded frame (a coordinated command has several)."""
         grounded_frames = list(getattr(result, "frames", []) or [])
         goals = []
@@ -41,7 +42,7 @@ class Goals(RobotBase):
                     tx.tell("instance_of", name, cls)
                 self.narrate(f"Sandy believes there is a {cls.replace('_', ' ')} ({name}) somewhere")
 
-    def goals_for(self, frame: Any, roles: Mapping[str, str], speaker: str | None) -> list[tuple[str, ...]]:
+    def goals_for(self, frame: Frame | GroundedFrame | None, roles: Mapping[str, str], speaker: str | None) -> list[tuple[str, ...]]:
         """The planning goal of one grounded frame (the frame's name decides the goal's shape)."""
         name = getattr(frame, "frame", None) or getattr(frame, "name", None) if frame is not None else None
         frame_roles = dict(roles)

@@ -12,6 +12,9 @@ from kbengine.agent.beliefs import CONTAINER_CLASSES
 from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.kb.terms import Var
 from kbengine.language.lexicon import Lexicon
+from kbengine.semantic_map.events import Event
+from kbengine.semantic_map.model import SemanticMap
+from kbengine.semantic_map.phi_ism import MappingConfig, MappingResult
 
 __all__ = ["Perception"]
 
@@ -50,7 +53,7 @@ class Perception(RobotBase):
             if holder and (holder["S"] == "robot" or holder["S"] in self.world.people):
                 self.geometry[name] = self._true_region(name) or region
 
-    def _semantic_map(self) -> Any:
+    def _semantic_map(self) -> SemanticMap:
         """The semantic map SM = (R, M, P) over the robot's KB, made on first use (thesis 4.2)."""
         if self.smap is None:
             import tempfile
@@ -73,14 +76,14 @@ class Perception(RobotBase):
         return self.smap
 
     @staticmethod
-    def mapping_config() -> Any:
+    def mapping_config() -> MappingConfig:
         """phi_ISM's settings for this robot: discard what does not fit (a scenario has no
         one to ask mid-step), and the robot's container classes (things are *in* them)."""
         from kbengine.semantic_map.phi_ism import MappingConfig, Recovery
 
         return MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES)
 
-    def _map_events(self, events: Sequence[Any]) -> list[Any]:
+    def _map_events(self, events: Sequence[Event]) -> list[MappingResult]:
         """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map."""
         from kbengine.semantic_map.phi_ism import phi_ism
 
@@ -172,7 +175,7 @@ class Perception(RobotBase):
             return [det for key, det in seen.items() if count[key] >= 2]
         return list(seen.values())
 
-    def _mapping_outcome(self, results: Sequence[Any]) -> CommandOutcome:
+    def _mapping_outcome(self, results: Sequence[MappingResult]) -> CommandOutcome:
         learned, rejected, unmatched = [], [], []
         for r in results:
             status = r.status.value if hasattr(r.status, "value") else str(r.status)

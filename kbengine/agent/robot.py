@@ -75,16 +75,16 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             self.affordances = AffordanceLibrary.default(seed=self.seed)
         self.geometry: dict[str, qsr.Region] = {}
         self.beliefs = Beliefs(self.kb, self.world, self.geometry)
-        self.smap: Any = None
+        self.smap = None
         self.event_log = event_log
-        self._log: Any = None
+        self._log = None
         self.pending: Pending | None = None
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
-        self.last_net: Any = None
-        self.last_snapshot: Any = None
+        self.last_net = None
+        self.last_snapshot = None
         self.last_goals: list[tuple[str, ...]] = []
-        self.last_grounding: Any = None
+        self.last_grounding = None
         self._speaker: str | None = None
         self._failure: str | None = None
         self._regions: dict[str, str] = {}

@@ -38,7 +38,7 @@ class Understanding(RobotBase):
     #: Words that tell a garbled utterance is about going somewhere.
     MOTION_CUES = ("go", "move", "drive", "come", "front", "to")
 
-    def _spot_motion(self, heard: str) -> Any:
+    def _spot_motion(self, heard: str) -> ParseResult | None:
         """Keyword spotting for a garbled utterance (speech noise, thesis 6.3.2).
 
         When the grammar cannot read what was heard but it has a motion cue and names
