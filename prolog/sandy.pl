@@ -40,7 +40,9 @@ query, a derived predicate told), `value` (instantiation, type or domain errors)
 :- use_module(spatial).
 :- use_module(affordance).
 :- use_module(messages).
-:- use_module(rdf).
+% RDF export/import loads SWI's semweb libraries (most of the KB's load time); only
+% `sandy kb export/import` need them, so rdf.pl is loaded at its first call.
+:- autoload(rdf, [kb_export_rdf/4, kb_import_rdf/4]).
 :- use_module(library(error), [instantiation_error/1, must_be/2]).
 :- use_module(library(apply), [foldl/4, maplist/3]).
 :- use_module(library(lists), [append/3, member/2]).

@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 import shapely
-from scipy import ndimage
 
 __all__ = [
     "FREE",
@@ -95,6 +94,8 @@ class OccupancyGrid:
         obstacle = self.data != FREE
         if radius <= 0:
             return obstacle
+        from scipy import ndimage
+
         dist = ndimage.distance_transform_edt(~obstacle) * self.resolution
         return dist <= radius
 

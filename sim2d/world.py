@@ -34,7 +34,6 @@ from typing import Any
 import numpy as np
 import pymunk
 import shapely
-from scipy import ndimage
 from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import polygonize, unary_union
 
@@ -927,6 +926,8 @@ class World:
         start = nearest_free(blocked, grid.world_to_cell(x, y), 8)
         if start is None:
             return np.zeros_like(blocked)
+        from scipy import ndimage
+
         labels, _ = ndimage.label(~blocked, structure=np.ones((3, 3), dtype=int))
         return labels == labels[start]
 

@@ -26,11 +26,13 @@ from __future__ import annotations
 import itertools
 from collections import deque
 from dataclasses import asdict, dataclass, field
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from planner.pnp.labels import CallKind, Const, Guard, PlaceKind, truth_assignments
 from planner.pnp.model import PetriNetPlan
+
+if TYPE_CHECKING:  # networkx is imported by the checks themselves: it takes a while to load
+    import networkx as nx
 
 __all__ = ["CheckReport", "check", "reachability_graph", "MAX_MARKINGS", "MAX_BRANCH_ATOMS"]
 
@@ -79,6 +81,8 @@ def reachability_graph(net: PetriNetPlan, *, max_markings: int = MAX_MARKINGS,
     carry the transition id. Markings with two tokens in a place are not expanded (the net
     is already unsafe there), which keeps unbounded nets finite. Returns the graph, the
     initial node and whether exploration finished."""
+    import networkx as nx
+
     graph = nx.DiGraph()
     start = _key(net.initial_marking())
     graph.add_node(start)

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy import ndimage
 from shapely.geometry import LineString, Point
 
 from sim2d.affordance.sta import (
@@ -267,6 +266,8 @@ def occupancy_free_mask(
     obstacle are removed, then only the connected free region containing the robot (or the
     one nearest to it) is kept. Returns ``(mask, origin_x, origin_y, resolution)``.
     """
+    from scipy import ndimage  # loaded when first needed: it takes a while to import
+
     data, ox, oy, res = _grid_arrays(occupancy)
     radius = robot_radius + CLEARANCE_MARGIN
     blocked = getattr(occupancy, "blocked", None)
