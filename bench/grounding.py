@@ -6,7 +6,8 @@ with spatial relations are parsed once and grounded repeatedly (``learn=False`` 
 stays the same); the script prints p50/p99 of ``ground()`` -- reading the clarification
 question included, as the agent does -- per command and size, the ratio of the p50 to the
 100-entity p50 measured in the same run, and the n log n ratio it is compared with. Aim:
-p50 <= 10 ms at 1k, <= 50 ms at 10k. For reference, the parse time of a command the first
+p50 <= 10 ms at 1k, <= 50 ms at 10k; issue 19: median p50 <= 8 ms at 100k entities
+(``--sizes 1000,10000,100000``) in at most 150 MB. For reference, the parse time of a command the first
 time its kinds of words are seen (the Earley parse) and when they were seen before.
 
 Run: ``.venv/bin/python bench/grounding.py [--repeat N] [--sizes 100,1000,10000]``.
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import resource
 import statistics
 import sys
 import time
@@ -32,6 +34,7 @@ from kbengine.kb import KnowledgeBase  # noqa: E402
 from kbengine.kb.terms import Change  # noqa: E402
 from kbengine.language import parser  # noqa: E402
 from kbengine.language.grounding import ground  # noqa: E402
+from kbengine.language.grounding.view import GeometryMap  # noqa: E402
 from kbengine.language.lexicon import Lexicon  # noqa: E402
 from kbengine.language.parser import parse  # noqa: E402
 
@@ -56,7 +59,7 @@ def build(n: int, seed: int) -> tuple[KnowledgeBase, dict[str, qsr.Region]]:
     changes += [Change.tell("instance_of", "robot", "robot"),
                 Change.tell("instance_of", "dan", "person"),
                 Change.tell("instance_of", "outer_wall", "wall")]
-    geometry: dict[str, qsr.Region] = {}
+    geometry: dict[str, qsr.Region] = GeometryMap()  # versioned: the map index stays valid
     ring = [(0, 0), (side, 0), (side, side), (0, side), (0, 0)]
     geometry["outer_wall"] = qsr.Region("outer_wall", LineString(ring).buffer(0.05))
     counts = {c: max(1, int(round(n * share))) for c, share in CLASSES}
@@ -124,7 +127,9 @@ def main() -> None:
             ratio = f" x{p50 / base[text]:.1f}" if text in base and n != sizes[0] else ""
             print(f"{n:>8} {text:<45} {status:<10} {p50:8.2f} {p99:8.2f}{ratio}")
         summary[n] = statistics.median(p50s)
-        print(f"{n:>8} (map built in {build_s:.1f} s; median p50 {summary[n]:.2f} ms)")
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        print(f"{n:>8} (map built in {build_s:.1f} s; median p50 {summary[n]:.2f} ms; "
+              f"peak RSS so far {rss:.0f} MiB)")
     n0 = sizes[0]
     for n in sizes[1:]:
         nlogn = (n * math.log(n)) / (n0 * math.log(n0))

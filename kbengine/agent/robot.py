@@ -34,6 +34,7 @@ from kbengine.agent.revision import Revision
 from kbengine.agent.understanding import Understanding
 from kbengine.errors import KBError
 from kbengine.kb.engine import KnowledgeBase
+from kbengine.language.grounding.view import GeometryMap
 from kbengine.language.lexicon import Lexicon
 from kbengine.scenario.format import Scenario, Step
 from kbengine.scenario.knowledge import load_knowledge
@@ -73,7 +74,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             from sim2d.affordance import AffordanceLibrary
 
             self.affordances = AffordanceLibrary.default(seed=self.seed)
-        self.geometry: dict[str, qsr.Region] = {}
+        self.geometry: dict[str, qsr.Region] = GeometryMap()  # versioned: see its doc
         self.beliefs = Beliefs(self.kb, self.world, self.geometry)
         self.smap = None
         self.event_log = event_log

@@ -549,6 +549,8 @@ class KnowledgeBase(_Mutations):
         self._module: str = self._engine.call("new")
         self._finalizer = weakref.finalize(self, self._engine.schedule_drop, self._module)
         self._journal: Any = None
+        self._generation = 0
+        self._removals = 0
         if journal_dir is not None:
             from kbengine.kb.journal import Journal
 
@@ -562,6 +564,24 @@ class KnowledgeBase(_Mutations):
     def module(self) -> str:
         """The name of this KB's Prolog module (for diagnostics)."""
         return self._module
+
+    @property
+    def generation(self) -> int:
+        """How many transactions changed this KB so far: caches of what it holds (class
+        listings, counts) stay valid while it is the same."""
+        return self._generation
+
+    @property
+    def removals(self) -> int:
+        """How many of those transactions removed a fact: what only grows (the names in
+        use) stays valid while it is the same."""
+        return self._removals
+
+    def _changed(self, effective: Sequence[Change] | None) -> None:
+        """Count a change (``None``: one not known in detail, counted as a removal too)."""
+        self._generation += 1
+        if effective is None or any(change.op == "retract" for change in effective):
+            self._removals += 1
 
     @property
     def journal_dir(self) -> Path | None:
@@ -594,6 +614,7 @@ class KnowledgeBase(_Mutations):
 
     def _apply_unlogged(self, changes: Sequence[Change]) -> None:
         result = self._engine.apply(self._module, changes, False)
+        self._changed(None)
         if result.name == "error":
             _raise_error(result, change=True)
 
@@ -616,6 +637,8 @@ class KnowledgeBase(_Mutations):
             if result.name == "rolled_back":
                 return TransactionResult(False, tuple(_violation_of(v) for v in result.args[0]))
             effective = _effective(changes, result.args[0])
+            if effective:
+                self._changed(effective)
             if effective and self._journal is not None:
                 try:
                     self._journal.append(effective)

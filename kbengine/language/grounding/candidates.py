@@ -10,6 +10,7 @@ from typing import Any
 
 from kbengine.language.grounding.questions import class_words, describe_expr, ordinal_word
 from kbengine.language.grounding.view import (
+    KB_FACTS,
     MAP_TREES,
     KBView,
     atom_text,
@@ -123,8 +124,14 @@ class Grounder:
     def new_name(self, cls: str) -> str:
         """The first ``cls_<n>`` (n = 1, 2, ...) that no entity, region or earlier new name
         has; the KB is asked about a growing batch of names at a time (a few queries even
-        when ``cls_1`` ... ``cls_1500`` exist)."""
-        n, size = 1, 8
+        when ``cls_1`` ... ``cls_1500`` exist), and how many of them the KB holds is kept
+        between groundings while no fact is removed (:data:`view.KB_FACTS`)."""
+        n = self._first_free_in_kb(cls)
+        name = f"{cls}_{n}"
+        if name not in self.new_names and name not in self.geometry:
+            self.new_names.add(name)
+            return name
+        n, size = n + 1, 8
         while True:
             batch: list[str] = []
             while len(batch) < size:
@@ -137,6 +144,25 @@ class Grounder:
                 self.new_names.add(free)
                 return free
             size = min(size * 4, 1024)
+
+    def _first_free_in_kb(self, cls: str) -> int:
+        """The first n such that ``cls_<n>`` is no entity of the KB (regions and new names
+        aside); ``cls_1`` ... ``cls_<n-1>`` all are, which stays true until a fact is
+        removed, so the scan resumes there next time."""
+        shared = KB_FACTS.get(self.view.kb)
+        n = (shared.taken.get(cls, 0) if shared is not None else 0) + 1
+        size = 8
+        while True:
+            batch = [f"{cls}_{k}" for k in range(n, n + size)]
+            free = self.view.first_not_existing(batch)
+            if free is not None:
+                n += batch.index(free)
+                break
+            n += size
+            size = min(size * 4, 1024)
+        if shared is not None:
+            shared.taken[cls] = n - 1
+        return n
 
     # -------------------------------------------------------------- candidates
     def candidates(self, expr: RefExpr, *, pool: Sequence[str] | None = None,

@@ -9,6 +9,8 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = [
+    "KB_FACTS",
+    "GeometryMap",
     "KBView",
     "MAP_TREES",
     "atom_text",
@@ -41,6 +43,62 @@ def atom_text(name: str) -> str:
 
 
 # =========================================================================== map index
+class GeometryMap(dict):  # type: ignore[type-arg]
+    """The geometry M_s (entity name -> region) with a version that every change bumps, so
+    that the map index built over it is known to be current in O(1) instead of by
+    comparing every region (:meth:`_MapTree.valid_for`). A plain ``dict`` otherwise.
+
+    >>> m = GeometryMap(a=1)
+    >>> before = m.version
+    >>> m["b"] = 2
+    >>> m.version > before
+    True
+    """
+
+    __slots__ = ("version",)
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.version = 0
+
+    def _bump(self) -> None:
+        # getattr: pickle and copy fill the items before they restore the version
+        self.version = getattr(self, "version", 0) + 1
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        super().__setitem__(key, value)
+        self._bump()
+
+    def __delitem__(self, key: str) -> None:
+        super().__delitem__(key)
+        self._bump()
+
+    def __ior__(self, other: Any) -> GeometryMap:
+        super().__ior__(other)
+        self._bump()
+        return self
+
+    def update(self, *args: Any, **kwargs: Any) -> None:
+        super().update(*args, **kwargs)
+        self._bump()
+
+    def setdefault(self, key: str, default: Any = None) -> Any:
+        self._bump()
+        return super().setdefault(key, default)
+
+    def pop(self, key: str, *default: Any) -> Any:
+        self._bump()
+        return super().pop(key, *default)
+
+    def popitem(self) -> tuple[str, Any]:
+        self._bump()
+        return super().popitem()
+
+    def clear(self) -> None:
+        super().clear()
+        self._bump()
+
+
 @dataclass
 class _MapTree:
     """An STRtree over every region of one geometry mapping M_s, in the mapping's order."""
@@ -50,13 +108,20 @@ class _MapTree:
     regions: list[Any]
     geoms: Any  # numpy array of shapely geometries, aligned with ``names``
     tree: Any  # shapely.STRtree
+    version: int | None = None  # the GeometryMap's version when built
 
     def valid_for(self, geometry: Mapping[str, Any]) -> bool:
         """True while ``geometry`` holds exactly the indexed regions (same names, same
-        region objects -- regions are frozen, so a changed region is a new object)."""
+        region objects -- regions are frozen, so a changed region is a new object): for a
+        :class:`GeometryMap` its version tells, for another mapping every region is
+        compared."""
         import operator
 
-        return geometry is self.geometry and len(geometry) == len(self.names) and \
+        if geometry is not self.geometry:
+            return False
+        if isinstance(geometry, GeometryMap) and self.version is not None:
+            return geometry.version == self.version
+        return len(geometry) == len(self.names) and \
             all(map(operator.is_, map(geometry.get, self.names), self.regions))
 
 
@@ -80,10 +145,11 @@ class _MapTreeCache:
         import numpy as np
         import shapely
 
+        version = geometry.version if isinstance(geometry, GeometryMap) else None
         names = list(geometry)
         regions = [geometry[n] for n in names]
         geoms = np.array([r.geometry for r in regions], dtype=object)
-        entry = _MapTree(geometry, names, regions, geoms, shapely.STRtree(geoms))
+        entry = _MapTree(geometry, names, regions, geoms, shapely.STRtree(geoms), version)
         self._entries.pop(id(geometry), None)
         while len(self._entries) >= self.SIZE:
             self._entries.pop(next(iter(self._entries)))
@@ -93,6 +159,52 @@ class _MapTreeCache:
 
 #: The one cache of map trees (a cache only: an answer never depends on it).
 MAP_TREES = _MapTreeCache()
+
+
+# =========================================================================== KB caches
+@dataclass
+class _KBFacts:
+    """What groundings may share about one KB while it does not change: class listings and
+    counts (valid for one :attr:`~kbengine.kb.KnowledgeBase.generation`) and, per class,
+    how many of the names ``cls_1``, ``cls_2``, ... are taken (valid while no fact is
+    removed: :attr:`~kbengine.kb.KnowledgeBase.removals`)."""
+
+    generation: int
+    removals: int
+    instances: dict[str, list[str]]
+    counts: dict[str, int]
+    taken: dict[str, int]
+
+
+class _KBCache:
+    """The :class:`_KBFacts` of each live KB (a cache only: an answer never depends on it)."""
+
+    def __init__(self) -> None:
+        import weakref
+
+        self._facts: weakref.WeakKeyDictionary[Any, _KBFacts] = weakref.WeakKeyDictionary()
+
+    def get(self, kb: Any) -> _KBFacts | None:
+        """The facts cached for ``kb`` (emptied as it changed), or None for a KB without
+        change counters."""
+        generation, removals = getattr(kb, "generation", None), getattr(kb, "removals", None)
+        if not isinstance(generation, int) or not isinstance(removals, int):
+            return None
+        try:
+            facts = self._facts.get(kb)
+        except TypeError:  # not weakly referenceable
+            return None
+        if facts is None:
+            facts = self._facts[kb] = _KBFacts(generation, removals, {}, {}, {})
+        if facts.generation != generation:
+            facts.generation, facts.instances, facts.counts = generation, {}, {}
+        if facts.removals != removals:
+            facts.removals, facts.taken = removals, {}
+        return facts
+
+
+#: The one cache of KB facts shared by groundings.
+KB_FACTS = _KBCache()
 
 
 # =========================================================================== KB view
@@ -137,23 +249,40 @@ class KBView:
         from kbengine.kb.terms import is_name
 
         if cls not in self._inst:
+            shared = KB_FACTS.get(self.kb)
+            if shared is not None and cls in shared.instances:
+                self._inst[cls] = shared.instances[cls]
+                return self._inst[cls]
             try:
                 if not is_name(cls):
                     raise ValueError(cls)
-                found = self.collect("E", f"type_of(E, {atom_text(cls)})")
-                self._inst[cls] = sorted({str(e) for e in found})
+                if shared is not None:  # a KnowledgeBase: its listing is one flat reply
+                    self._inst[cls] = list(self.kb.instances(cls))
+                else:
+                    found = self.collect("E", f"type_of(E, {atom_text(cls)})")
+                    self._inst[cls] = sorted({str(e) for e in found})
             except Exception:  # noqa: BLE001 - an unknown class has no instances
                 self._inst[cls] = []
+            if shared is not None:
+                shared.instances[cls] = self._inst[cls]
         return self._inst[cls]
 
     def count_instances(self, cls: str) -> int:
         if cls in self._inst:
             return len(self._inst[cls])
+        shared = KB_FACTS.get(self.kb)
+        if shared is not None:
+            if cls in shared.instances:
+                return len(shared.instances[cls])
+            if cls in shared.counts:
+                return shared.counts[cls]
         if cls not in self._count:
             try:
                 self._count[cls] = int(self.kb.count("type_of", self.Var("E"), cls))
             except Exception:  # noqa: BLE001
                 self._count[cls] = 0
+            if shared is not None:
+                shared.counts[cls] = self._count[cls]
         return self._count[cls]
 
     def note_seed_goal(self, names: set[str], goal: str) -> None:
