@@ -13,7 +13,9 @@ Each succeeds on reachable targets and fails cleanly otherwise, with a
 - ``pick``, ``place``, ``take_out``, ``put_in``: from where the robot is; the robot must
   be near (``near(robot, X)``), the object where it should be, the hand full or empty.
 - ``handover``/``receive``: approach the person from the front, wait for their
-  attention, then pass the object (thesis 1.1: Sandy and Daniele).
+  attention, then pass the object (thesis 1.1: Sandy and Daniele); with the option
+  ``handover_policy`` (a :class:`sim2d.policy.behaviour.LearnedHandover`) a policy learned
+  by pi-STAM does the passing (thesis 7.3.2) instead of a fixed transfer time.
 - ``follow(Person)``: keep the follower pose behind the person for ``duration`` seconds.
 
 >>> from sim2d.world import World
@@ -110,6 +112,8 @@ class FailureKind(enum.Enum):
     """The person never paid attention within the waiting time."""
     PERSON_LOST = "person_lost"
     """follow could not keep up with the person."""
+    TRANSFER_FAILED = "transfer_failed"
+    """A learned handover policy (``handover_policy=``) did not take or give the object."""
 
 
 class AffordanceModel(Protocol):
@@ -779,6 +783,12 @@ class _Exchange(_Navigate):
         if self._phase == "wait":
             if self.world.people[person].attention:
                 self._phase = "transfer"
+                policy = self.options.get("handover_policy")
+                if policy is not None:  # a policy learned by pi-STAM (thesis 7.3.2)
+                    outcome = policy.transfer(self.world.distance_to("robot", person), err)
+                    if not outcome.success:
+                        return self._fail(FailureKind.TRANSFER_FAILED, outcome.reason)
+                    self._transfer = outcome.seconds
             else:
                 self._waited += dt
                 limit = float(self.options.get("attention_timeout", self.attention_timeout))
@@ -939,7 +949,8 @@ def make_action(world: World, name: str, args: Sequence[str] = (), *, affordance
 
     ``name`` may also be the whole call ``"goto(platform_a)"`` with no ``args``.
     ``options`` tune an action (``duration`` of follow or of a manipulation,
-    ``attention_timeout``, ``object_class`` for search). Raises
+    ``attention_timeout``, ``handover_policy`` of handover and receive, ``object_class``
+    for search). Raises
     :class:`~sim2d.errors.UnknownActionError` for a name outside the vocabulary or a
     wrong number of arguments; names unknown to the world make the action fail cleanly.
     """

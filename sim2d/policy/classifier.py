@@ -52,6 +52,15 @@ def _component_count(samples: np.ndarray, requested: int) -> int:
     return max(1, min(int(requested), distinct // SAMPLES_PER_COMPONENT))
 
 
+def _single_gaussian(samples: np.ndarray, reg_covar: float) -> Signature:
+    """The maximum-likelihood Gaussian (closed form: what EM reaches for one component,
+    with ``reg_covar`` on the diagonal as in scikit-learn)."""
+    mu = samples.mean(axis=0)
+    diff = samples - mu
+    cov = diff.T @ diff / samples.shape[0] + reg_covar * np.eye(samples.shape[1])
+    return Signature(np.ones(1), mu[None], cov[None])
+
+
 @dataclass(frozen=True, eq=False)
 class ActionMixtures:
     """One Gaussian mixture θ_j per action over standardised features.
@@ -67,23 +76,31 @@ class ActionMixtures:
     scale: np.ndarray
 
     def __post_init__(self) -> None:
-        # Stack every component of every action once: evaluation is then one einsum.
-        owners, means, inv, consts = [], [], [], []
+        # Stack every component of every action once, grouped by action: evaluation is then
+        # one matrix product and two segment reductions, whatever the number of actions.
+        owners, rows, offsets, consts = [], [], [], []
         for j, sig in enumerate(self.signatures):
             if sig is None:
                 continue
             chol = np.linalg.cholesky(sig.covariances)
             for k in range(sig.n_components):
+                inv = np.linalg.inv(chol[k])  # |inv (z - mu)|^2 is the Mahalanobis distance
                 owners.append(j)
-                means.append(sig.means[k])
-                inv.append(np.linalg.inv(chol[k]))
+                rows.append(inv)
+                offsets.append(inv @ sig.means[k])
                 log_det = 2.0 * float(np.log(np.diag(chol[k])).sum())
                 prior = float(sig.priors[k])
                 consts.append((math.log(prior) if prior > 0 else -np.inf)
                               - 0.5 * (sig.dim * math.log(2 * math.pi) + log_det))
-        object.__setattr__(self, "_owners", np.asarray(owners, dtype=int))
-        object.__setattr__(self, "_means", np.asarray(means, dtype=float))
-        object.__setattr__(self, "_inv", np.asarray(inv, dtype=float))
+        owner_arr = np.asarray(owners, dtype=int)
+        starts = np.flatnonzero(np.r_[True, owner_arr[1:] != owner_arr[:-1]]) if owners else (
+            np.zeros(0, dtype=int))
+        dim = self.mean.shape[0]
+        object.__setattr__(self, "_owners", owner_arr)
+        object.__setattr__(self, "_starts", starts)
+        object.__setattr__(self, "_groups", owner_arr[starts] if owners else owner_arr)
+        object.__setattr__(self, "_stack", np.vstack(rows) if rows else np.zeros((0, dim)))
+        object.__setattr__(self, "_offsets", np.asarray(offsets, dtype=float).reshape(-1, dim))
         object.__setattr__(self, "_consts", np.asarray(consts, dtype=float))
 
     # ------------------------------------------------------------------ fitting
@@ -118,10 +135,13 @@ class ActionMixtures:
                 if pts.shape[0] == 0:
                     sigs.append(None)
                     continue
+                count = _component_count(pts, n_components)
+                if count == 1 and pts.shape[0] > 1:
+                    sigs.append(_single_gaussian(pts, reg_covar))
+                    continue
                 sigs.append(fit_signature(
-                    pts, _component_count(pts, n_components), random_state=random_state,
-                    reg_covar=reg_covar, fallback_std=[1.0] * z.shape[1],
-                    single_thread=False))
+                    pts, count, random_state=random_state, reg_covar=reg_covar,
+                    fallback_std=[1.0] * z.shape[1], single_thread=False))
         with np.errstate(divide="ignore"):
             log_priors = np.log(counts / counts.sum())
         return cls(tuple(sigs), log_priors, mean, scale)
@@ -143,18 +163,20 @@ class ActionMixtures:
         x = x.reshape(-1, self.mean.shape[0])
         z = (x - self.mean) / self.scale
         out = np.full((x.shape[0], self.n_actions), -np.inf)
-        if self._owners.size == 0:  # type: ignore[attr-defined]
+        owners: np.ndarray = self._owners  # type: ignore[attr-defined]
+        if owners.size == 0:
             return out
-        diff = z[None, :, :] - self._means[:, None, :]  # type: ignore[attr-defined]
-        w = np.einsum("kij,kmj->kmi", self._inv, diff)  # type: ignore[attr-defined]
-        comp = self._consts[:, None] - 0.5 * np.einsum("kmi,kmi->km", w, w)  # type: ignore[attr-defined]
-        owners = self._owners  # type: ignore[attr-defined]
-        for j in np.unique(owners):
-            rows = comp[owners == j]
-            top = rows.max(axis=0)
-            safe = np.where(np.isfinite(top), top, 0.0)
-            with np.errstate(divide="ignore"):
-                out[:, j] = safe + np.log(np.exp(rows - safe).sum(axis=0))
+        dim = self.mean.shape[0]
+        w = (z @ self._stack.T).reshape(x.shape[0], owners.size, dim)  # type: ignore[attr-defined]
+        w -= self._offsets[None]  # type: ignore[attr-defined]
+        comp = self._consts[None, :] - 0.5 * np.einsum("mki,mki->mk", w, w)  # type: ignore[attr-defined]
+        starts: np.ndarray = self._starts  # type: ignore[attr-defined]
+        top = np.maximum.reduceat(comp, starts, axis=1)
+        safe = np.where(np.isfinite(top), top, 0.0)
+        spread = np.repeat(safe, np.diff(np.r_[starts, owners.size]), axis=1)
+        with np.errstate(divide="ignore"):
+            out[:, self._groups] = safe + np.log(np.add.reduceat(np.exp(comp - spread), starts,  # type: ignore[attr-defined]
+                                                                  axis=1))
         return out
 
     def affordances(self, features: np.ndarray) -> np.ndarray:
@@ -187,9 +209,11 @@ class ActionMixtures:
 
     def sample(self, features: np.ndarray, rng: np.random.Generator) -> int:
         """An action drawn from the class posterior at one state (stochastic roll-outs)."""
-        p = np.exp(self.log_posterior(np.asarray(features, dtype=float)[None])[0])
-        p = p / p.sum()
-        return int(rng.choice(self.n_actions, p=p))
+        joint = self.log_affordances(np.asarray(features, dtype=float)[None])[0] + self.log_priors
+        top = float(joint.max())
+        cdf = np.cumsum(np.exp(joint - (top if math.isfinite(top) else 0.0)))
+        return min(int(np.searchsorted(cdf, rng.random() * cdf[-1], side="right")),
+                   self.n_actions - 1)
 
     # ------------------------------------------------------------------ plain data
     def to_dict(self) -> dict[str, Any]:

@@ -45,7 +45,7 @@ def _search(context: tuple[Any, ActionMixtures, LearningConfig],
     state, (i, e, t) = item
     rng, _ = search_rngs(config.seed, i, e, t)
     return rollout_estimate(mdp, state, horizon=config.horizon,
-                            rollout=RolloutPolicy(mdp, policy), rng=rng,
+                            rollout=RolloutPolicy(mdp, policy, sample=config.simulations_per_action > 1), rng=rng,
                             simulations_per_action=config.simulations_per_action)
 
 

@@ -128,7 +128,7 @@ def _search(context: tuple[Any, ActionMixtures, Any, LearningConfig],
     rng, crng = search_rngs(config.seed, i, e, t)
     return uct_search(mdp, state, horizon=config.horizon,
                       candidates=LegalActions(mdp, models, config.epsilon, t0=t),
-                      rollout=RolloutPolicy(mdp, policy), rng=rng, candidate_rng=crng,
+                      rollout=RolloutPolicy(mdp, policy, sample=config.simulations_per_action > 1), rng=rng, candidate_rng=crng,
                       simulations_per_action=config.simulations_per_action,
                       exploration=config.exploration)
 

@@ -17,13 +17,17 @@ its STA function makes legal (Eq. 7.3) plus each other one with probability ε.
 
 **Flat roll-outs** (:func:`rollout_estimate`, Alg. 6): for every feasible action ``a``,
 ``K`` roll-outs of length ``H`` that start with ``a``; Q(s_t, a) is the mean final reward.
+The k-th roll-out of every action uses the same random numbers (common random numbers).
 
-Roll-outs after the first action follow the previous policy π_{i-1}, *sampled* from its
-class posterior (:meth:`ActionMixtures.sample`), in both estimators. Alg. 6 says only "run
-K Monte Carlo simulations"; following π_{i-1} makes Q the value of "a, then the current
-policy" (the AggreVaTe cost-to-go the algorithm builds on), and sampling instead of the
-argmax makes the K roll-outs differ in a deterministic domain. Without a policy (or before
-one exists) roll-outs pick uniformly among the feasible actions.
+Roll-outs after the first action follow the previous policy π_{i-1}, in both estimators.
+Alg. 6 says only "run K Monte Carlo simulations"; following π_{i-1} makes Q(s, a) the
+value of "a, then the current policy" -- the cost-to-go of AggreVaTe, which MCSDA builds
+on -- so a label is a one-step improvement of π_{i-1}. By default the roll-outs execute
+π_{i-1}'s argmax, as the trajectory does: in a deterministic domain all K roll-outs of an
+action then agree and K = 1 suffices; ``RolloutPolicy(sample=True)`` samples its class
+posterior instead; MCSDA and π-STAM sample whenever K > 1, so that the K roll-outs of an
+action differ (with common random numbers across the actions in Alg. 6). Without a
+policy roll-outs are uniform.
 
 **Instrumentation** (:class:`SearchStats`): every state the search generates with the
 simulator is counted once (``expansions``), split by why its simulation ran -- its
@@ -129,20 +133,23 @@ class SearchResult:
 
 
 class RolloutPolicy:
-    """The default policy of roll-outs: π_{i-1} sampled from its posterior, else uniform.
+    """The default policy of roll-outs: π_{i-1} (its argmax, or a sample of its posterior
+    with ``sample=True``); uniform among the feasible actions without a policy.
 
     ``policy`` is an :class:`~sim2d.policy.classifier.ActionMixtures` (or None).
     """
 
-    def __init__(self, mdp: Any, policy: Any | None) -> None:
+    def __init__(self, mdp: Any, policy: Any | None, *, sample: bool = False) -> None:
         self.mdp = mdp
         self.policy = policy
+        self.sample = sample
 
     def __call__(self, state: np.ndarray, rng: np.random.Generator) -> int:
         """One roll-out action in ``state``."""
         feasible = feasible_actions(self.mdp, state)
         if self.policy is not None:
-            a = self.policy.sample(features_of(self.mdp, state), rng)
+            features = features_of(self.mdp, state)
+            a = self.policy.sample(features, rng) if self.sample else self.policy.act(features)
             if a in feasible:
                 return a
         return int(feasible[int(rng.integers(0, len(feasible)))])
@@ -272,14 +279,18 @@ def rollout_estimate(mdp: Any, state: np.ndarray, *, horizon: int,
     stats = SearchStats(searches=1)
     s0 = np.asarray(state, dtype=float)
     q: dict[int, float] = {}
+    # Common random numbers: the k-th roll-out of every action draws the same numbers, so
+    # that Q values differ by the actions' effects rather than by the roll-outs' luck.
+    seeds = rng.integers(0, 2**63 - 1, size=simulations_per_action)
     for a in sorted(feasible_actions(mdp, s0)):
         total = 0.0
-        for _ in range(simulations_per_action):
+        for k in range(simulations_per_action):
+            rollout_rng = np.random.default_rng(int(seeds[k]))
             s = mdp.step(s0, a)
             stats.nodes += 1
             generated, depth = 1, 1
             while depth < horizon and not is_terminal(mdp, s):
-                s = mdp.step(s, rollout(s, rng))
+                s = mdp.step(s, rollout(s, rollout_rng))
                 generated += 1
                 depth += 1
             stats.count(EXHAUSTIVE, generated)

@@ -1,0 +1,155 @@
+"""The handover (7.3.2) and defender (7.3.1) domains: contracts, dynamics, exact snapshots."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim2d.policy import check_mdp
+from sim2d.policy.defender import (
+    DIAGONAL,
+    Defender,
+    Outcome,
+    fixed_defender,
+)
+from sim2d.policy.handover import (
+    ACTIONS,
+    ATTENTION,
+    DISTANCE,
+    HOLDING,
+    STATE_NAMES,
+    TOP_U,
+    TOP_V,
+    Handover,
+    eye_contact_prior,
+)
+
+FIG_7_10 = ("H-L H-R H-U H-D B-F B-B B-L B-R B-RL B-RR LA-F LA-B LA-L LA-R LA-U LA-D "
+            "RA-F RA-B RA-L RA-R RA-U RA-D LH-O LH-C RH-O RH-C B-N").split()
+
+
+@pytest.mark.parametrize("mdp", [Handover(), Defender()], ids=["handover", "defender"])
+def test_domains_keep_the_mdp_contract(mdp) -> None:
+    check_mdp(mdp, samples=10, steps=15)
+
+
+@pytest.mark.parametrize("mdp", [Handover(), Defender()], ids=["handover", "defender"])
+def test_a_state_array_is_an_exact_snapshot(mdp) -> None:
+    rng = np.random.default_rng(3)
+    s = mdp.initial_state(rng)
+    actions = rng.integers(0, len(mdp.actions), size=30)
+    states = [s]
+    for a in actions:
+        states.append(mdp.step(states[-1], int(a)))
+    snapshot = states[10].copy()
+    replay = [snapshot]
+    for a in actions[10:]:
+        replay.append(mdp.step(replay[-1], int(a)))
+    assert all(np.array_equal(x, y) for x, y in zip(states[10:], replay, strict=True))
+
+
+def test_handover_has_the_27_actions_of_fig_7_10() -> None:
+    assert list(ACTIONS) == FIG_7_10 and len(Handover().actions) == 27
+    assert len(STATE_NAMES) == len(Handover().initial_state(np.random.default_rng(0)))
+
+
+def _reach_and_grasp(h: Handover, s: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """A hand-written good handover: walk up, look up, reach with the right arm, close."""
+    done = []
+
+    def do(name: str) -> None:
+        nonlocal s
+        s = h.step(s, ACTIONS.index(name))
+        done.append(name)
+
+    while s[DISTANCE] > 0.20:
+        do("B-F")
+    for _ in range(30):
+        if h.terminal(s):
+            break
+        before = h.hand_distance(s)
+        best = min(("RA-F", "RA-U", "RA-L", "RA-R", "RA-D"),
+                   key=lambda n: h.hand_distance(h.step(s, ACTIONS.index(n))))
+        if h.hand_distance(h.step(s, ACTIONS.index(best))) >= before:
+            do("RH-C")
+        else:
+            do(best)
+    return s, done
+
+
+def test_handover_reward_is_one_when_the_robot_takes_the_ball() -> None:
+    h = Handover()
+    s0 = h.state_at(-0.5, 0.0)
+    s, done = _reach_and_grasp(h, s0)
+    assert h.terminal(s) and s[HOLDING] == 1.0 and h.reward(s) == 1.0
+    assert h.reward(s0) < 0.6
+    assert done.count("B-F") >= 7  # from 50 cm the arm does not reach: walk first
+
+
+def test_handover_needs_attention_to_take_the_ball() -> None:
+    h = Handover()
+    s, _ = _reach_and_grasp(h, h.state_at(-0.5, 0.0, attention=False))
+    assert not h.terminal(s) and s[ATTENTION] == 0.0
+
+
+def test_closing_a_hand_before_contact_is_penalised() -> None:
+    h = Handover()
+    s = h.state_at(-0.5, 0.0)
+    assert h.reward(h.step(s, ACTIONS.index("RH-C"))) < h.reward(s)
+    assert h.reward(h.step(s, ACTIONS.index("B-N"))) == h.reward(s)
+
+
+def test_the_ball_moves_in_the_image_as_the_head_turns() -> None:
+    h = Handover()
+    s = h.state_at(-0.5, 0.15)  # left of the ball: it is to the robot's right
+    assert s[TOP_U] > 0.3
+    turned = h.step(s, ACTIONS.index("H-R"))
+    assert turned[TOP_U] < s[TOP_U]
+    close = h.state_at(-0.2, 0.0)  # the ball is higher than the robot's head
+    assert close[TOP_V] > 1.0 and h.step(close, ACTIONS.index("H-U"))[TOP_V] < close[TOP_V]
+
+
+def test_eye_contact_prior_allows_only_head_and_null_without_attention() -> None:
+    h = Handover()
+    states = np.array([h.state_at(-0.3, 0.0), h.state_at(-0.5, 0.1)])
+    x, a = eye_contact_prior(states, np.array([ACTIONS.index("RA-F"), ACTIONS.index("H-R")]))
+    off = x[:, ATTENTION] == 0.0
+    assert sorted(ACTIONS[i] for i in a[off]) == ["B-N", "H-R"]
+    assert sorted(ACTIONS[i] for i in a[~off]) == ["H-R", "RA-F"]
+
+
+def test_defender_reward_is_eq_7_7() -> None:
+    d = Defender()
+    s = d.initial_state(np.random.default_rng(1))
+    dist = math.hypot(s[0] - s[2], s[1] - s[3])
+    assert d.reward(s) == pytest.approx((DIAGONAL - dist) / DIAGONAL)
+    assert DIAGONAL == pytest.approx(math.hypot(9.0, 6.0))
+
+
+def _play(d: Defender, policy, attacks: int = 40) -> dict[float, int]:
+    out = {Outcome.INTERCEPTED: 0, Outcome.GOAL: 0, Outcome.OUT: 0, Outcome.RUNNING: 0}
+    for k in range(attacks):
+        s = d.initial_state(np.random.default_rng(100 + k))
+        for _ in range(80):
+            if d.terminal(s):
+                break
+            s = d.step(s, policy(s))
+        out[float(s[-1])] += 1
+    return out
+
+
+def test_defender_attacks_score_on_an_idle_defender_and_the_fixed_one_saves_some() -> None:
+    d = Defender()
+    idle = _play(d, lambda s: 0)
+    fixed = _play(d, fixed_defender)
+    assert idle[Outcome.GOAL] > 20
+    assert fixed[Outcome.GOAL] < idle[Outcome.GOAL] and fixed[Outcome.INTERCEPTED] > 10
+    assert idle[Outcome.RUNNING] == fixed[Outcome.RUNNING] == 0  # every attack ends
+
+
+def test_defender_features_are_the_thesis_state() -> None:
+    d = Defender()
+    s = d.initial_state(np.random.default_rng(0))
+    assert d.features(s).tolist() == s[:6].tolist()  # (p_r, p_b, v_b)
