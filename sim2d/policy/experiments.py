@@ -219,19 +219,23 @@ def run_handover(options: HandoverOptions, *, progress: Progress | None = None
 
 def handover_heatmaps(mdp: Handover, theta: ActionMixtures, *, resolution: float = 0.05
                       ) -> dict[str, Any]:
-    """Fig. 7.9: the relative affordance of body forward, head right and head up over a grid.
+    """Fig. 7.9: the spatial distribution of body forward, head right and head up.
 
     The robot stands at each 5 cm cell facing +x (the ball at the origin), head and arms at
-    rest, attention on; the value is ``f_a(s) / max_a' f_a'(s)``.
+    rest, attention on; the value is the action's STA density ``f_a(s)`` divided by its
+    largest value on the grid (1 where the action is most afforded).
     """
-    xs = np.arange(-0.75, -0.05 + 1e-9, resolution)
+    xs = np.arange(-0.75, -0.10 + 1e-9, resolution)
     ys = np.arange(-0.40, 0.40 + 1e-9, resolution)
     states = [mdp.state_at(float(x), float(y)) for y in ys for x in xs]
     feats = np.array([features_of(mdp, s) for s in states])
-    values = theta.affordances(feats)
+    log_f = theta.log_affordances(feats)
     maps, max_at = {}, {}
     for name in HEATMAP_ACTIONS:
-        m = values[:, HANDOVER_ACTIONS.index(name)].reshape(len(ys), len(xs))
+        column = log_f[:, HANDOVER_ACTIONS.index(name)]
+        top = float(column.max())
+        values = np.exp(column - top) if np.isfinite(top) else np.zeros_like(column)
+        m = values.reshape(len(ys), len(xs))
         maps[name] = m
         iy, ix = np.unravel_index(int(np.argmax(m)), m.shape)
         max_at[name] = [round(float(xs[ix]), 3), round(float(ys[iy]), 3)]

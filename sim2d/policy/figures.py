@@ -93,13 +93,14 @@ def handover_figures(summary: dict[str, Any], folder: Path) -> list[Path]:
         im = ax.imshow(values, origin="lower", extent=extent, cmap="jet", vmin=0, vmax=1,
                        interpolation="nearest")
         ax.plot([0], [0], marker="o", color="white", markeredgecolor="black", markersize=10)
-        ax.annotate("ball", (0, 0), textcoords="offset points", xytext=(-10, 10),
-                    color="white")
+        ax.annotate("ball", (0, 0), textcoords="offset points", xytext=(-14, 10),
+                    color="black")
         ax.axvspan(-0.60, -0.45, ymin=0.0, ymax=1.0, fill=False, edgecolor="white",
                    linestyle="--", linewidth=1)
+        ax.set_xlim(extent[0], 0.05)
         ax.set(title=f"{titles.get(name, name)} ({name})", xlabel="x (m, robot faces +x)",
                ylabel="y (m, + is the robot's left)")
-        fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="f_a / max f")
+        fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04, label="f_a / max over the grid")
     fig.suptitle("(7.9) π-STAM affordances after the last iteration, 5 cm grid "
                  "(dashed: initial states 45-60 cm in front)")
     fig.tight_layout()
