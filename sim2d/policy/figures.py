@@ -115,8 +115,11 @@ def handover_figures(summary: dict[str, Any], folder: Path) -> list[Path]:
         names = list(bars[key])
         values = [bars[key][n] for n in names]
         top = bars[f"top_{key}"]
-        ax.bar(names, values, color=["tab:green" if n == top else "tab:gray" for n in names])
-        ax.set(title=f"{label}: top affordance {top}", ylabel="f_a / max f", ylim=(0, 1.05))
+        ax.bar(names, np.maximum(values, 1e-12),
+               color=["tab:green" if n == top else "tab:gray" for n in names])
+        ax.set_yscale("log")
+        ax.set(title=f"{label}: top affordance {top}", ylabel="f_a / max f (log)",
+               ylim=(1e-12, 2))
     axes[1].tick_params(axis="x", rotation=60)
     fig.suptitle("(7.10) affordances of θ_0 learned with the eye-contact prior, "
                  "robot 25 cm in front of the ball")

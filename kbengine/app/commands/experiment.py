@@ -1,5 +1,7 @@
 """``sandy experiment NAME``: experiments that reproduce the thesis's results (spec/cli.md
-"Experiments"; ``grounding`` is the thought experiment of thesis 6.3.1, Fig. 6.6)."""
+"Experiments"; ``grounding`` is the thought experiment of thesis 6.3.1, Fig. 6.6;
+``handover`` and ``defender`` the policy-learning experiments of 7.3, run by
+:mod:`kbengine.experiments.policy`)."""
 
 from __future__ import annotations
 
@@ -11,6 +13,8 @@ from pathlib import Path
 #: Experiments by name, with a one-line description.
 EXPERIMENTS = {
     "grounding": "the grounding-rate thought experiment of thesis 6.3.1 (Fig. 6.6)",
+    "handover": "pi-STAM against MCSDA on human-robot handovers (thesis 7.3.2)",
+    "defender": "MCSDA learning a RoboCup defender (thesis 7.3.1)",
 }
 
 
@@ -23,6 +27,10 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     """Run the experiment ``args.name``, write its files, print its summary."""
     if args.name not in EXPERIMENTS:
         return _fail(f"unknown experiment {args.name!r} (one of {', '.join(EXPERIMENTS)})")
+    if args.name in ("handover", "defender"):
+        from kbengine.experiments.policy import run_policy_experiment
+
+        return run_policy_experiment(args)
     from kbengine.experiments.grounding import (
         GroundingParameters,
         run_grounding_experiment,
@@ -85,4 +93,18 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=("oracle", "parser"), default="oracle",
                    help="oracle: perfect predicates; parser: generated sentences through "
                         "the real parser")
+    p.add_argument("--iterations", default=None,
+                   help="handover: iterations (default 3); defender: comma-separated "
+                        "checkpoints (default 100,200,300,400,500)")
+    p.add_argument("--trials", type=int, default=None,
+                   help="handover: evaluation trials (default 10)")
+    p.add_argument("--epsilon", type=float, default=None,
+                   help="handover: probability of expanding a non-legal action (default 0.3)")
+    p.add_argument("--horizon", type=int, default=None,
+                   help="search horizon H (handover 4, defender 3)")
+    p.add_argument("--games", type=int, default=None, help="defender: games (default 5)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="handover/defender: processes for the searches (default: the cores)")
+    p.add_argument("--ray", default=None, metavar="ADDRESS",
+                   help="handover/defender: run the searches on this Ray cluster (needs ray)")
     p.set_defaults(func=cmd_experiment)
