@@ -6,7 +6,8 @@ processes (``resource.getrusage(RUSAGE_CHILDREN)``: a busy machine does not skew
 * ``sandy --help`` against ``python -c pass`` (target: at most 4x);
 * ``sandy ground WORLD "..."`` against ``python -c pass`` (target: at most 10x);
 * the peak RSS of ``sandy run scenarios/sandy.toml`` (target: at most 120 MiB), against the
-  peak RSS of ``python -c pass``;
+  peak RSS of ``python -c pass`` (the second run: the first one of a seed learns the
+  affordance models and stores them in the cache folder, ``SANDY_CACHE_DIR``);
 * utterance to first action in the Sandy world: wall time from handing the robot the
   command to the start of its first action (p50 over ``--repeats``; target: at most 60 ms).
 
@@ -90,9 +91,14 @@ def main(argv: list[str] | None = None) -> int:
         seconds = median_cpu(command, args.repeats)
         print(f"{label:<40} {seconds * 1e3:8.1f} ms cpu  {seconds / floor:5.1f}x "
               f"(target <= {target}x)", flush=True)
+    # the first run of a seed learns the affordance models and stores them (the cache
+    # folder of sim2d.affordance.library); the runs after it read them back
+    first_seconds, first_rss = child_cpu([*SANDY, "run", WORLD, "--quiet"])
     seconds, rss = child_cpu([*SANDY, "run", WORLD, "--quiet"])
     print(f"{'sandy run ' + WORLD:<40} peak RSS {rss:6.1f} MiB (target <= 120 MiB), "
-          f"{rss / floor_rss:4.1f}x python -c pass; {seconds:.2f} s cpu")
+          f"{rss / floor_rss:4.1f}x python -c pass; {seconds:.2f} s cpu "
+          f"(a first run, learning the affordances: {first_rss:.1f} MiB, "
+          f"{first_seconds:.2f} s cpu)")
     latency = first_action_latency(args.repeats)
     print(f"{'utterance to first action (Sandy world)':<40} p50 {latency * 1e3:7.1f} ms "
           f"(target <= 60 ms)")

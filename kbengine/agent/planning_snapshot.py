@@ -31,11 +31,14 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
     objects: dict[str, str] = {}
     types: dict[str, str] = {}
     facts: set[tuple[str, ...]] = set()
+    # every asserted class in one query: an entity's first row is what ask_one gives it
+    asserted: dict[str, list[str]] = {}
+    for row in kb.ask("instance_of", Var("E"), Var("C")):
+        asserted.setdefault(str(row["E"]), []).append(str(row["C"]))
     for name in sorted(kb.instances()):
-        if name == "robot" or kb.holds("instance_of", name, "wall"):
+        if name == "robot" or "wall" in asserted.get(name, ()):
             continue
-        row = kb.ask_one("instance_of", name, Var("C"))
-        cls = str(row["C"]) if row else "thing"
+        cls = asserted[name][0] if asserted.get(name) else "thing"
         root = beliefs.root_of(name)
         if cls in ROOTS:
             objects[name] = cls
@@ -70,9 +73,9 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
     for name, cls in list(objects.items()):
         if name in located or (types.get(cls) or cls) != "item":
             continue
-        row = kb.ask_one("instance_of", name, Var("C"))
-        if not row:
+        if not asserted.get(name):
             continue
+        row = {"C": asserted[name][0]}
         # only the most typical place not yet searched: the planner has no preference among
         # maybe_ facts, so the ranking (usually_stores, subsumption) is applied here and a
         # failed search moves the robot to the next candidate on replanning (thesis 1.1)

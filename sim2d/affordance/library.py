@@ -15,8 +15,15 @@ Affordance instances in the KB (Remark 4.5, 5.7).
 
 from __future__ import annotations
 
+import contextlib
+import copy
+import functools
+import hashlib
+import json
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -151,8 +158,12 @@ class AffordanceLibrary:
         """
         if not 1 <= n_demonstrations <= MAX_DEMONSTRATIONS:
             raise AffordanceValueError(f"n_demonstrations must be 1..{MAX_DEMONSTRATIONS}")
-        with single_threaded():
-            return cls._default(seed, n_demonstrations)
+        if cls is not AffordanceLibrary:  # a subclass learns its own
+            with single_threaded():
+                return cls._default(seed, n_demonstrations)
+        # learned once for each seed (the demonstrations are seeded, so the models are the
+        # same): kept in this process and in the cache folder; every caller gets a copy
+        return copy.deepcopy(_learned_default(seed, n_demonstrations))
 
     @classmethod
     def _default(cls, seed: int, n_demonstrations: int) -> AffordanceLibrary:
@@ -250,3 +261,53 @@ class AffordanceLibrary:
             if isinstance(exc, AffordanceValueError):
                 raise
             raise AffordanceFormatError(f"malformed affordance_library: {exc!r}") from exc
+
+
+CACHE_ENV = "SANDY_CACHE_DIR"
+"""The environment variable naming the folder of learned default libraries (else
+``$XDG_CACHE_HOME/sandy`` or ``~/.cache/sandy``; an empty value: no cache folder)."""
+
+
+def cache_folder() -> Path | None:
+    """Where learned default libraries are kept between runs, or None for nowhere."""
+    chosen = os.environ.get(CACHE_ENV)
+    if chosen is not None:
+        return Path(chosen) if chosen else None
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "sandy"
+
+
+def _cache_key(seed: int, n_demonstrations: int) -> str:
+    """What the learned models depend on: the seed, the number of demonstrations, the code
+    that records and learns them, and the versions of numpy and scikit-learn."""
+    from importlib.metadata import version
+
+    digest = hashlib.sha256(f"{seed}/{n_demonstrations}".encode())
+    for module in ("demonstrations", "sta", "library", "policy"):
+        digest.update(Path(__file__).with_name(f"{module}.py").read_bytes())
+    for package in ("numpy", "scikit-learn"):
+        digest.update(version(package).encode())
+    return digest.hexdigest()[:24]
+
+
+@functools.lru_cache(maxsize=8)
+def _learned_default(seed: int, n_demonstrations: int) -> AffordanceLibrary:
+    """The default library learned from the seeded demonstrations, read from the cache
+    folder when it was learned before (JSON of :meth:`AffordanceLibrary.to_dict`: floats
+    read back exactly; scikit-learn is then not even imported), else learned and stored.
+    :meth:`AffordanceLibrary.default` hands out copies."""
+    folder = cache_folder()
+    path = None
+    if folder is not None:
+        path = folder / f"affordances-{_cache_key(seed, n_demonstrations)}.json"
+        with contextlib.suppress(OSError, ValueError, AffordanceFormatError):
+            return AffordanceLibrary.from_dict(json.loads(path.read_text(encoding="utf-8")))
+    with single_threaded():
+        library = AffordanceLibrary._default(seed, n_demonstrations)
+    if path is not None:
+        with contextlib.suppress(OSError):  # a cache folder we cannot write: learn again
+            path.parent.mkdir(parents=True, exist_ok=True)
+            temporary = path.with_suffix(f".{os.getpid()}.tmp")
+            temporary.write_text(json.dumps(library.to_dict()), encoding="utf-8")
+            temporary.replace(path)
+    return library
