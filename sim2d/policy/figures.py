@@ -55,7 +55,8 @@ def handover_figures(summary: dict[str, Any], folder: Path) -> list[Path]:
     ax.set(title="(7.7a) π-STAM expanded states by cause", xlabel="iteration",
            ylabel="states per iteration")
     ax.set_xticks(its)
-    ax.legend()
+    ax.margins(y=0.25)
+    ax.legend(loc="upper left", ncol=2)
     ax = axes[1, 0]
     width = 0.38
     for k, name in enumerate(("mcsda", "pi_stam")):
@@ -66,7 +67,8 @@ def handover_figures(summary: dict[str, Any], folder: Path) -> list[Path]:
     ax.set(title=f"(7.7b) expanded states; ratio {summary['expansions_ratio']:.2f}",
            xlabel="iteration", ylabel="states per iteration")
     ax.set_xticks(its)
-    ax.legend()
+    ax.margins(y=0.25)
+    ax.legend(loc="upper left", ncol=2)
     ax = axes[1, 1]
     for k, name in enumerate(("mcsda", "pi_stam")):
         rows = series[name][1:]
@@ -75,7 +77,8 @@ def handover_figures(summary: dict[str, Any], folder: Path) -> list[Path]:
     ax.set(title=f"(7.8) seconds per iteration; ratio {summary['time_ratio']:.2f}",
            xlabel="iteration", ylabel="s")
     ax.set_xticks(its)
-    ax.legend()
+    ax.margins(y=0.25)
+    ax.legend(loc="upper left", ncol=2)
     fig.suptitle(f"Handover: π-STAM against MCSDA (seed {summary['seed']}, "
                  f"ε = {summary['parameters']['epsilon']}, H = {summary['parameters']['horizon']}; "
                  f"reward ratio {summary['reward_ratio']:.2f})")
