@@ -5,8 +5,10 @@ First, "bundled": the plan calls the robot makes while it plays the bundled scen
 (``--scenarios``; recorded from ``planner.solve`` during an in-process ``sandy run``) are
 replayed ``--repeats`` times each; the floor of each is Fast Downward's ``downward`` search
 binary alone on the same PDDL (translated once beforehand, then only the binary started on
-it), measured in the same run. Printed: each call's p50 and its ratio to the floor, and the
-median over the calls (targets of issue 19: at most 50 ms, at most 3x the binary alone).
+it), measured in the same run. Printed: each call's p50 wall time and CPU time (this
+process and its children: a busy machine inflates the wall time, hardly the CPU time) and
+the CPU ratio to the floor, and the medians over the calls (targets of issue 19: at most
+50 ms, at most 3x the binary alone).
 
 Then the size sweep:
 For n = 10 ... 200 places and as many portable objects (plus n/10 boxes and a person), the
@@ -31,6 +33,7 @@ import contextlib
 import copy
 import io
 import random
+import resource
 import statistics
 import sys
 import tempfile
@@ -99,8 +102,16 @@ def recorded_plan_calls(scenarios: list[str]) -> list[tuple[Snapshot, list[tuple
     return calls
 
 
-def search_binary_alone(snapshot: Snapshot, goals: list[tuple[str, ...]], repeats: int) -> float:
-    """p50 wall time of the ``downward`` binary alone on the PDDL ``solve`` writes."""
+def cpu_now() -> float:
+    """CPU seconds so far of this process and of its reaped children (the planner's)."""
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + children.ru_utime + children.ru_stime
+
+
+def search_binary_alone(snapshot: Snapshot, goals: list[tuple[str, ...]],
+                        repeats: int) -> tuple[float, float]:
+    """p50 wall and CPU seconds of the ``downward`` binary alone on the PDDL ``solve``
+    writes."""
     folder_root = downward.root()
     assert folder_root is not None
     with tempfile.TemporaryDirectory(prefix="sandy-bench-") as name:
@@ -114,12 +125,13 @@ def search_binary_alone(snapshot: Snapshot, goals: list[tuple[str, ...]], repeat
         command = [str(folder_root / "builds" / "release" / "bin" / "downward"),
                    *downward.search_options("fast-downward"),
                    "--internal-plan-file", str(folder / "plan.txt")]
-        times = []
+        times, cpus = [], []
         for _ in range(repeats):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), cpu_now()
             run_process(command, 60, cwd=folder, stdin=sas)
             times.append(time.perf_counter() - start)
-    return statistics.median(times)
+            cpus.append(cpu_now() - cpu)
+    return statistics.median(times), statistics.median(cpus)
 
 
 def bench_bundled(scenarios: list[str], repeats: int) -> None:
@@ -127,24 +139,29 @@ def bench_bundled(scenarios: list[str], repeats: int) -> None:
     calls = recorded_plan_calls(scenarios)
     print(f"bundled worlds ({', '.join(scenarios)}): {len(calls)} plan calls, "
           f"{repeats} repeats each")
-    print(f"{'call':>4} {'objects':>7} {'steps':>5} {'plan p50 ms':>11} "
-          f"{'downward alone ms':>17} {'ratio':>6}")
-    plan_p50s, ratios = [], []
+    print(f"{'call':>4} {'objects':>7} {'steps':>5} {'plan p50 ms':>11} {'cpu ms':>7} "
+          f"{'downward alone ms':>17} {'cpu ms':>7} {'cpu ratio':>9}")
+    plan_cpus, ratios, walls = [], [], []
     for number, (snapshot, goals) in enumerate(calls, start=1):
-        times = []
+        times, cpus = [], []
         for _ in range(repeats):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), cpu_now()
             result = planner.solve(snapshot, goals, timeout=20.0)
             times.append(time.perf_counter() - start)
-        p50 = statistics.median(times)
-        floor = search_binary_alone(snapshot, goals, repeats)
-        plan_p50s.append(p50)
-        ratios.append(p50 / floor)
+            cpus.append(cpu_now() - cpu)
+        p50, cpu50 = statistics.median(times), statistics.median(cpus)
+        floor, floor_cpu = search_binary_alone(snapshot, goals, repeats)
+        walls.append(p50)
+        plan_cpus.append(cpu50)
+        ratios.append(cpu50 / floor_cpu)
         print(f"{number:>4} {len(snapshot.objects):>7} {len(result.actions):>5} "
-              f"{p50 * 1e3:11.1f} {floor * 1e3:17.1f} {p50 / floor:5.2f}x", flush=True)
+              f"{p50 * 1e3:11.1f} {cpu50 * 1e3:7.1f} {floor * 1e3:17.1f} {floor_cpu * 1e3:7.1f} "
+              f"{cpu50 / floor_cpu:8.2f}x", flush=True)
     if calls:
-        print(f"median plan call {statistics.median(plan_p50s) * 1e3:.1f} ms (target <= 50 ms), "
-              f"{statistics.median(ratios):.2f}x the downward binary alone (target <= 3x)")
+        print(f"median plan call {statistics.median(plan_cpus) * 1e3:.1f} ms cpu, "
+              f"{statistics.median(walls) * 1e3:.1f} ms wall (target <= 50 ms); "
+              f"{statistics.median(ratios):.2f}x the downward binary alone in cpu "
+              f"(target <= 3x)")
 
 
 def main(argv: list[str] | None = None) -> int:

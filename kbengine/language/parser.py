@@ -240,10 +240,18 @@ def _grammar_text() -> str:
     return resources.files("kbengine.language").joinpath("grammar.lark").read_text(encoding="utf-8")
 
 
+_LARK_OPTIONS: dict[str, Any] = {"parser": "earley", "lexer": "basic", "ambiguity": "explicit",
+                                  "start": ["start", "answer"], "propagate_positions": True}
+
+
 @lru_cache(maxsize=1)
 def _lark() -> Lark:
-    return Lark(_grammar_text(), parser="earley", lexer="basic", ambiguity="explicit",
-                start=["start", "answer"], propagate_positions=True)
+    """The Earley parser of the grammar, built once (:mod:`~kbengine.language.parser_cache`)."""
+    from kbengine.language.parser_cache import cached_parser
+
+    grammar = _grammar_text()
+    return cached_parser(grammar, repr(sorted(_LARK_OPTIONS.items())),
+                         lambda: Lark(grammar, **_LARK_OPTIONS))
 
 
 @lru_cache(maxsize=1)
