@@ -17,6 +17,11 @@ system:
 	  $(SUDO) apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq swi-prolog-nox graphviz; \
 	fi
+	@if [ ! -f /usr/share/wordnet/index.noun ]; then \
+	  echo "Installing wordnet-base (WordNet 3.0, read offline by the parser) with apt-get"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq wordnet-base; \
+	fi
 
 $(STAMP): pyproject.toml
 	@[ -x $(PY) ] || $(PYTHON) -m venv $(VENV)

@@ -1,0 +1,171 @@
+"""Sandy on HuRIC: frame accuracy, role-head F1 and grounding accuracy, cross-validated.
+
+For each of the HuRIC examples in ``tests/data/huric`` (thesis 6.2.1; the corpus of the
+thesis's own chain): a semantic map is built from the example's map
+(:func:`kbengine.language.huric.semantic_map_of`: entities, classes, footprints at their
+coordinates, lexical references; the person of the map is the speaker), the command is
+parsed by the frame model trained on the *other* folds (k-fold cross-validation, folds
+from a stable hash of the file name) with each element read by the grammar, and grounded
+by Sandy's grounder in that map. Scores, per frame and overall:
+
+* frame accuracy -- the multiset of frame names equals the gold one;
+* role-head F1 -- over (frame, role, semantic head word) triples;
+* grounding accuracy -- of the gold roles whose semantic head is grounded to a map entity
+  in HuRIC, the share whose predicted role (same frame, same role) Sandy grounded to that
+  entity.
+
+Prints the figures; asserts nothing. Also prints the model's load time and the parse time
+per utterance (p50, p99). Run: ``.venv/bin/python bench/huric.py [--folds 5] [--limit N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import statistics
+import sys
+import time
+from pathlib import Path
+
+# bench/qsr.py must not shadow the qsr package
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
+
+from kbengine.grounding import ground  # noqa: E402
+from kbengine.language.frame_model import FrameModel, train  # noqa: E402
+from kbengine.language.huric import entity_name, fold_of, load_corpus, semantic_map_of  # noqa: E402
+from kbengine.language.learned_parse import parse_with_model  # noqa: E402
+from kbengine.parser import ParseStatus  # noqa: E402
+
+DATA = Path(__file__).resolve().parent.parent / "tests" / "data" / "huric" / "en"
+
+
+class Tally:
+    """Counts of one frame (or of all)."""
+
+    def __init__(self) -> None:
+        self.commands = self.frames_right = 0
+        self.tp = self.fp = self.fn = 0
+        self.grounded_gold = self.grounded_right = 0
+
+    def f1(self) -> tuple[float, float, float]:
+        p = self.tp / (self.tp + self.fp) if self.tp + self.fp else 0.0
+        r = self.tp / (self.tp + self.fn) if self.tp + self.fn else 0.0
+        return p, r, (2 * p * r / (p + r) if p + r else 0.0)
+
+
+def _progress(done: int, total: int, what: str) -> None:
+    width = 30
+    n = int(width * done / max(total, 1))
+    sys.stderr.write(f"\r[{'#' * n}{'.' * (width - n)}] {done}/{total} {what}   ")
+    sys.stderr.flush()
+    if done == total:
+        sys.stderr.write("\n")
+
+
+def main() -> None:
+    """Cross-validate and print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--folds", type=int, default=5)
+    ap.add_argument("--limit", type=int, default=0, help="score only the first N examples")
+    ap.add_argument("--show", action="store_true", help="print every wrong grounding")
+    args = ap.parse_args()
+    examples = load_corpus(DATA)
+    if args.limit:
+        examples = examples[: args.limit]
+    total, per_frame = Tally(), collections.defaultdict(Tally)
+    parse_ms: list[float] = []
+    load_s = []
+    done = 0
+    for k in range(args.folds):
+        train_set = [e for e in load_corpus(DATA) if fold_of(e, args.folds) != k]
+        test_set = [e for e in examples if fold_of(e, args.folds) == k]
+        model = train(train_set)
+        t = time.perf_counter()
+        model = FrameModel.loads(model.dumps())
+        load_s.append(time.perf_counter() - t)
+        for ex in test_set:
+            smap = semantic_map_of(ex)
+            t = time.perf_counter()
+            lp = parse_with_model(ex.sentence, smap.lexicon, model)
+            parse_ms.append((time.perf_counter() - t) * 1000)
+            score(ex, lp, smap, total, per_frame, show=args.show)
+            done += 1
+            _progress(done, len(examples), f"fold {k + 1}/{args.folds}")
+    print(f"HuRIC, {len(examples)} examples, {args.folds}-fold cross-validation")
+    print(f"{'frame':<26} {'cmds':>5} {'frame acc':>9} {'P':>6} {'R':>6} {'F1':>6} "
+          f"{'ground':>7} {'of':>4}")
+    for name in sorted(per_frame, key=lambda n: -per_frame[n].commands):
+        _row(name, per_frame[name])
+    _row("ALL", total)
+    p50 = statistics.median(parse_ms)
+    p99 = sorted(parse_ms)[int(0.99 * (len(parse_ms) - 1))]
+    print(f"model load {max(load_s) * 1000:.0f} ms (max over folds); parse p50 {p50:.1f} ms, "
+          f"p99 {p99:.1f} ms (targets: load <= 300 ms, p50 <= 5 ms)")
+    _, _, f1 = total.f1()
+    acc = total.frames_right / max(total.commands, 1)
+    gacc = total.grounded_right / max(total.grounded_gold, 1)
+    print(f"overall: frame accuracy {acc:.3f} (target 0.92), role-head F1 {f1:.3f} "
+          f"(target 0.88), grounding accuracy {gacc:.3f} (target 0.88)")
+
+
+def _row(name: str, t: Tally) -> None:
+    p, r, f1 = t.f1()
+    acc = t.frames_right / t.commands if t.commands else float("nan")
+    g = t.grounded_right / t.grounded_gold if t.grounded_gold else float("nan")
+    print(f"{name:<26} {t.commands:>5} {acc:>9.3f} {p:>6.3f} {r:>6.3f} {f1:>6.3f} "
+          f"{g:>7.3f} {t.grounded_gold:>4}")
+
+
+def score(ex, lp, smap, total: Tally, per_frame: dict[str, Tally], *,  # noqa: ANN001
+          show: bool = False) -> None:
+    """Add one example's scores."""
+    gold_names = collections.Counter(f.name for f in ex.frames)
+    pred_names = collections.Counter(f.name for f in lp.predicted)
+    right = gold_names == pred_names
+    total.commands += 1
+    total.frames_right += right
+    for name in gold_names:
+        per_frame[name].commands += 1
+        per_frame[name].frames_right += right
+    gold = collections.Counter((f.name, el.role, ex.words[el.head])
+                               for f in ex.frames for el in f.elements)
+    pred = collections.Counter((f.name, el.role, lp.words[el.head])
+                               for f in lp.predicted for el in f.elements
+                               if el.head < len(lp.words))
+    for key in set(gold) | set(pred):
+        both = min(gold[key], pred[key])
+        for t in (total, per_frame[key[0]]):
+            t.tp += both
+            t.fp += pred[key] - both
+            t.fn += gold[key] - both
+    # grounding: ground the frames even when the robot could not carry them out
+    result = lp.result
+    if result.frames:
+        result.status = ParseStatus.PARSED
+        g = ground(result, smap.kb, smap.geometry, speaker=smap.speaker, robot=smap.robot,
+                   learn=False)
+        grounded = [(f.frame, dict(f.roles)) for f in g.frames] or \
+            [(result.frames[0].frame, dict(g.roles))]
+    else:
+        grounded = []
+    for f in ex.frames:
+        for el in f.elements:
+            atom = ex.groundings.get(el.head)
+            if atom is None:
+                continue
+            atom = entity_name(atom)
+            if atom not in smap.geometry:
+                continue  # grounded to no entity of the map (HuRIC grounds some pronouns so)
+            got = next((roles.get(el.role) for name, roles in grounded
+                        if name == f.name and roles.get(el.role) == atom), None)
+            if show and got != atom:
+                print(f"  {ex.sentence!r}: {f.name}.{el.role} = {atom}, got "
+                      f"{[(n, r.get(el.role)) for n, r in grounded]} [{g.status.value}: "
+                      f"{g.message}]" if result.frames else "no frames")
+            for t in (total, per_frame[f.name]):
+                t.grounded_gold += 1
+                t.grounded_right += got == atom
+
+
+if __name__ == "__main__":
+    main()

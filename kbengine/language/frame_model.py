@@ -1,0 +1,459 @@
+"""A learned frame classifier and semantic role labeller (thesis 6.2.1; the HuRIC chain).
+
+The thesis's command understanding chain was trained on spoken commands annotated with
+FrameNet frames (HuRIC). This module is Sandy's trained counterpart, used where the
+grammar (:mod:`kbengine.parser`) cannot read what people say: three linear classifiers
+(scikit-learn logistic regression, deterministic) over the words of the utterance:
+
+1. **lexical units** -- each token is tagged ``B-Frame`` / ``I-Frame`` / ``O``, left to
+   right, the previous tag a feature (a maximum-entropy Markov tagger);
+2. **frame elements** -- for each lexical unit, each token is tagged ``B-Role`` /
+   ``I-Role`` / ``O`` from its words, its position relative to the lexical unit, the
+   preposition that introduces it and the frame;
+3. **semantic heads** -- in each frame element, the token most likely to be its head.
+
+Features use the words themselves, a lemma table learned from the corpus (with suffix
+rules for unseen words) and whether a word names something the robot knows (its
+lexicon's class words), never the sentence as a whole, so the model generalises to
+commands it has not seen. Train with :func:`train`, save with :meth:`FrameModel.save`;
+the package ships the model trained on the HuRIC folder of the repository
+(``python -m kbengine.language.train``), loaded by :func:`default_model`.
+"""
+
+from __future__ import annotations
+
+import io
+import pickle
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+from typing import Any
+
+from kbengine.language import wordnet
+
+__all__ = ["FrameModel", "PredictedElement", "PredictedFrame", "default_model", "split_words",
+           "train"]
+
+#: Words that open a frame element and say what kind it is ("to the kitchen" -> Goal).
+PREPOSITIONS = frozenset({
+    "to", "into", "in", "on", "onto", "from", "at", "near", "next", "behind", "under",
+    "inside", "for", "with", "of", "by", "towards", "toward", "through", "along", "across",
+    "off", "out", "up", "down", "over", "around", "beside", "between", "in front",
+    "left", "right", "back", "forward", "here", "there", "outside", "above", "below",
+})  # fmt: skip
+_DETERMINERS = frozenset({"the", "a", "an", "my", "your", "his", "her", "our", "their",
+                          "this", "that", "these", "those", "some", "any", "all", "one"})
+
+#: Features seen fewer times than this in training are left out.
+MIN_FEATURE_COUNT = 1
+
+#: Nouns that name a part of a landmark ("the left of the table"): the landmark is the head.
+_REGION_NOUNS = frozenset({"left", "right", "front", "back", "side", "end", "center",
+                           "centre", "middle", "top", "bottom", "corner", "edge", "rear"})
+
+_SPLIT_RE = re.compile(r"n't\b|'[a-z]+\b|[a-z0-9]+(?:-[a-z0-9]+)*")
+
+
+def split_words(text: str) -> list[str]:
+    """The words of an utterance as HuRIC tokenises them (``don't`` -> ``do n't``).
+
+    >>> split_words("Robot, don't take Daniele's T-shirt!")
+    ['robot', 'do', "n't", 'take', 'daniele', "'s", 't-shirt']
+    """
+    text = str(text).lower().replace("\u2019", "'").replace("n't", " n't")
+    return _SPLIT_RE.findall(text)
+
+
+def _lemma(word: str) -> str:
+    """A word's lemma: WordNet's (verb first, then noun), else by suffix rules."""
+    return wordnet.lemma(word, "v") or wordnet.lemma(word, "n") or _suffix_lemma(word)
+
+
+def _suffix_lemma(word: str) -> str:
+    """A lemma by suffix rules, for words the lemma table does not have."""
+    for suffix, repl in (("ies", "y"), ("ing", ""), ("ed", ""), ("es", ""), ("s", "")):
+        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+            return word[: len(word) - len(suffix)] + repl
+    return word
+
+
+@dataclass(frozen=True)
+class PredictedElement:
+    """A frame element found by the model: role, token positions, head position."""
+
+    role: str
+    span: tuple[int, ...]
+    head: int
+
+
+@dataclass(frozen=True)
+class PredictedFrame:
+    """A frame found by the model: its name, lexical-unit positions and elements."""
+
+    name: str
+    lexical_unit: tuple[int, ...]
+    elements: tuple[PredictedElement, ...] = ()
+
+
+@dataclass
+class _Sentence:
+    words: list[str]
+    lemmas: list[str]
+    known: list[bool]
+    senses: list[tuple[str, ...]]
+    #: the prepositions (and "me"-like pronouns) after each token, up to the next "and"
+    ahead: list[tuple[str, ...]]
+
+
+_CLAUSE_END = frozenset({"and", "then", "after", "but"})
+_PEOPLE = frozenset({"me", "him", "her", "us", "them"})
+
+
+def _ahead(words: Sequence[str]) -> list[tuple[str, ...]]:
+    out = []
+    for i in range(len(words)):
+        seen: list[str] = []
+        for j in range(i + 1, min(len(words), i + 10)):
+            if words[j] in _CLAUSE_END:
+                break
+            if (words[j] in PREPOSITIONS or words[j] in _PEOPLE) and len(seen) < 4:
+                seen.append(words[j])
+        out.append(tuple(seen))
+    return out
+
+
+def _bucket(d: int) -> str:
+    a = abs(d)
+    b = str(a) if a <= 3 else ("4-6" if a <= 6 else "far")
+    return ("-" if d < 0 else "+") + b
+
+
+def _lu_features(s: _Sentence, i: int, prev: str) -> dict[str, float]:
+    w, lem = s.words, s.lemmas
+    f: dict[str, float] = {
+        "w=" + w[i]: 1, "l=" + lem[i]: 1, "suf=" + w[i][-3:]: 1, "prev=" + prev: 1,
+        "known" if s.known[i] else "unknown": 1, "bias": 1,
+    }
+    for d in (-2, -1, 1, 2):
+        j = i + d
+        tok = lem[j] if 0 <= j < len(w) else ("<s>" if j < 0 else "</s>")
+        f[f"l{d}={tok}"] = 1
+    f[f"l-1,l={lem[i - 1] if i else '<s>'},{lem[i]}"] = 1
+    f[f"l,l+1={lem[i]},{lem[i + 1] if i + 1 < len(w) else '</s>'}"] = 1
+    f[f"prev,l={prev},{lem[i]}"] = 1
+    for sense in s.senses[i]:
+        f["wn=" + sense] = 1
+    for word in s.ahead[i]:
+        f["ahead=" + word] = 1
+        f[f"l,ahead={lem[i]},{word}"] = 1
+    f["ahead_seq=" + ",".join(s.ahead[i])] = 1
+    f[f"l,ahead_seq={lem[i]}," + ",".join(s.ahead[i])] = 1
+    if i + 1 < len(w) and w[i + 1] in _PEOPLE:
+        f["person_next"] = 1
+    if i == 0:
+        f["first"] = 1
+    return f
+
+
+def _fe_features(s: _Sentence, i: int, target: tuple[int, ...], frame: str,
+                 others: Sequence[tuple[int, ...]], prev: str) -> dict[str, float]:
+    w, lem = s.words, s.lemmas
+    t0, t1 = target[0], target[-1]
+    d = i - t1 if i > t1 else (i - t0 if i < t0 else 0)
+    side = "after" if i > t1 else ("before" if i < t0 else "in")
+    # the preposition that opens the chunk the token is in: the nearest one between the
+    # lexical unit and the token
+    prep = "-"
+    rng = range(i, t1, -1) if i > t1 else range(i, t0)
+    for j in rng:
+        if w[j] in PREPOSITIONS:
+            prep = lem[j]
+            break
+    crosses = any((t1 < o[0] < i) or (i < o[-1] < t0) for o in others)
+    f: dict[str, float] = {
+        "bias": 1, "F=" + frame: 1, "w=" + w[i]: 1, "l=" + lem[i]: 1, "suf=" + w[i][-3:]: 1,
+        "side=" + side: 1, "F,side=" + frame + side: 1, "d=" + _bucket(d): 1,
+        "F,d=" + frame + _bucket(d): 1, "prep=" + prep: 1, "F,prep=" + frame + prep: 1,
+        "F,prep,side=" + frame + prep + side: 1, "prev=" + prev: 1,
+        "F,prev=" + frame + prev: 1, "F,l=" + frame + lem[i]: 1,
+        "tl=" + " ".join(lem[j] for j in target): 1,
+        "tl,prep=" + " ".join(lem[j] for j in target) + prep: 1,
+        "known" if s.known[i] else "unknown": 1,
+        "cross" if crosses else "nocross": 1, "F,cross=" + frame + str(crosses): 1,
+    }
+    for dd in (-1, 1):
+        j = i + dd
+        tok = lem[j] if 0 <= j < len(w) else "<b>"
+        f[f"l{dd}={tok}"] = 1
+        f[f"F,l{dd}={frame}{tok}"] = 1
+    f["prev,l=" + prev + lem[i]] = 1
+    return f
+
+
+def _head_features(s: _Sentence, span: Sequence[int], i: int) -> dict[str, float]:
+    w, lem = s.words, s.lemmas
+    k = list(span).index(i)
+    nxt = w[i + 1] if i + 1 < len(w) and i + 1 in span else "</e>"
+    prv = w[i - 1] if i > 0 and i - 1 in span else "<e>"
+    first_prep_after = next((j for j in span if j > span[0] and w[j] in PREPOSITIONS
+                             and j > i), None)
+    return {
+        "bias": 1, "w=" + w[i]: 1, "l=" + lem[i]: 1, "suf=" + w[i][-3:]: 1,
+        "known" if s.known[i] else "unknown": 1, "pos=" + str(min(k, 4)): 1,
+        "last" if i == span[-1] else "notlast": 1, "next=" + nxt: 1, "prevw=" + prv: 1,
+        "nextprep" if nxt in PREPOSITIONS else "nextnotprep": 1,
+        "beforeprep" if first_prep_after is not None else "noprepafter": 1,
+        "det" if w[i] in _DETERMINERS else "notdet": 1,
+        "prep" if w[i] in PREPOSITIONS else "notprep": 1,
+        "knownnext" if i + 1 in span and s.known[i + 1] else "unknownnext": 1,
+        "region" if w[i] in _REGION_NOUNS else "notregion": 1,
+        "ofnext" if nxt == "of" else "notofnext": 1,
+        "adverb" if w[i].endswith("ly") else "notadverb": 1,
+        "w,next=" + w[i] + "," + nxt: 1,
+    }
+
+
+@dataclass
+class FrameModel:
+    """The trained lexical-unit tagger, role labeller and head chooser."""
+
+    lemma_table: dict[str, str] = field(default_factory=dict)
+    #: WordNet verb senses of the training words (unseen words ask WordNet itself)
+    sense_table: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    lu: _Linear | None = None
+    fe: _Linear | None = None
+    head: _Linear | None = None
+
+    # ------------------------------------------------------------------ features
+    def sentence(self, words: Sequence[str], known: Iterable[bool] | None = None) -> _Sentence:
+        """The words with their lemmas and known-noun flags."""
+        words = [w.lower() for w in words]
+        lemmas = [self.lemma_table.get(w) or _lemma(w) for w in words]
+        flags = list(known) if known is not None else [False] * len(words)
+        senses = [self.sense_table[w] if w in self.sense_table else
+                  wordnet.verb_senses(lem) for w, lem in zip(words, lemmas)]
+        return _Sentence(words, lemmas, flags, senses, _ahead(words))
+
+    # ------------------------------------------------------------------ predict
+    def predict(self, words: Sequence[str], known: Iterable[bool] | None = None
+                ) -> list[PredictedFrame]:
+        """The frames of a tokenised utterance (``known[i]``: word i names a known thing)."""
+        if not words:
+            return []
+        s = self.sentence(words, known)
+        tags = self._tag(s, lambda i, prev: _lu_features(s, i, prev), self.lu)
+        if all(t == "O" for t in tags):
+            tags = self._most_likely_unit(s)
+        targets: list[tuple[str, tuple[int, ...]]] = []
+        for i, t in enumerate(tags):
+            if t.startswith("B-") or (t.startswith("I-") and (not targets or
+                                                              tags[i - 1] == "O")):
+                targets.append((t[2:], (i,)))
+            elif t.startswith("I-") and targets:
+                name, pos = targets[-1]
+                targets[-1] = (name, (*pos, i))
+        out: list[PredictedFrame] = []
+        spans = [p for _, p in targets]
+        for name, pos in targets:
+            others = [p for p in spans if p != pos]
+            fe_tags = self._tag(
+                s, lambda i, prev, pos=pos, name=name, others=others:
+                _fe_features(s, i, pos, name, others, prev), self.fe,
+                skip=set(pos) | {j for o in others for j in o})
+            elements = []
+            for role, span in _spans(fe_tags):
+                head = self._head(s, span)
+                elements.append(PredictedElement(role, span, head))
+            out.append(PredictedFrame(name, pos, tuple(elements)))
+        return out
+
+    def _tag(self, s: _Sentence, feats: Any, clf: _Linear, skip: set[int] = frozenset()
+             ) -> list[str]:
+        tags: list[str] = []
+        prev = "<s>"
+        for i in range(len(s.words)):
+            if i in skip:
+                tags.append("O")
+                prev = "<lu>"
+                continue
+            tag = str(clf.best(feats(i, prev)))
+            tags.append(tag)
+            prev = tag
+        return tags
+
+    def _most_likely_unit(self, s: _Sentence) -> list[str]:
+        """Every command evokes a frame: the token most likely to begin one does."""
+        best: tuple[float, int, str] | None = None
+        for i in range(len(s.words)):
+            sc = self.lu.scores(_lu_features(s, i, "<s>" if i == 0 else "O"))
+            for k, c in enumerate(self.lu.classes):
+                if c.startswith("B-") and (best is None or sc[k] > best[0]):
+                    best = (float(sc[k]), i, c)
+        tags = ["O"] * len(s.words)
+        if best is not None:
+            tags[best[1]] = best[2]
+        return tags
+
+    def _head(self, s: _Sentence, span: tuple[int, ...]) -> int:
+        if len(span) == 1:
+            return span[0]
+        col = self.head.classes.index(True)
+        probs = [float(self.head.scores(_head_features(s, span, i))[col]) for i in span]
+        best = max(range(len(span)), key=lambda k: (probs[k], -k))
+        return span[best]
+
+    # ------------------------------------------------------------------ files
+    def dumps(self) -> bytes:
+        """The model as bytes (pickle of the fitted scikit-learn estimators)."""
+        return pickle.dumps({"format": 1, "lemma_table": self.lemma_table,
+                             "sense_table": self.sense_table, "lu": self.lu,
+                             "fe": self.fe, "head": self.head}, protocol=4)
+
+    @staticmethod
+    def loads(data: bytes) -> FrameModel:
+        """The model of :meth:`dumps` (only the package's own file is ever loaded)."""
+        d = pickle.load(io.BytesIO(data))  # noqa: S301 - the package's own model file
+        return FrameModel(d["lemma_table"], d["sense_table"], d["lu"], d["fe"], d["head"])
+
+
+def _int32(x: Any) -> Any:
+    """A sparse matrix with 32-bit indices (liblinear accepts no others)."""
+    x = x.tocsr()
+    x.indices = x.indices.astype("int32")
+    x.indptr = x.indptr.astype("int32")
+    return x
+
+
+def _spans(tags: Sequence[str]) -> list[tuple[str, tuple[int, ...]]]:
+    out: list[tuple[str, tuple[int, ...]]] = []
+    for i, t in enumerate(tags):
+        if t == "O":
+            continue
+        role = t[2:]
+        if t.startswith("I-") and out and out[-1][0] == role and out[-1][1][-1] == i - 1:
+            out[-1] = (role, (*out[-1][1], i))
+        else:
+            out.append((role, (i,)))
+    return out
+
+
+# --------------------------------------------------------------------------- training
+@dataclass
+class _Linear:
+    """A fitted linear classifier, scored without scikit-learn's per-call overhead:
+    ``scores = intercept + sum(coef[feature] for each present feature)``; the same
+    numbers as ``LogisticRegression.decision_function`` (binary ones as two columns)."""
+
+    classes: list[Any]
+    index: dict[str, int]
+    coef: Any  # (n_features, n_classes) float32
+    intercept: Any
+
+    def scores(self, feats: dict[str, float]) -> Any:
+        rows = [self.index[f] for f in feats if f in self.index]
+        return self.intercept + self.coef[rows].sum(axis=0)
+
+    def best(self, feats: dict[str, float]) -> Any:
+        sc = self.scores(feats)
+        return self.classes[int(sc.argmax())]
+
+
+def _fit(rows: list[dict[str, float]], labels: list[Any], c: float = 1.0) -> _Linear:
+    import numpy as np
+    from sklearn.feature_extraction import DictVectorizer
+    from sklearn.linear_model import LogisticRegression
+
+    counts: dict[str, int] = {}
+    for row in rows:
+        for key in row:
+            counts[key] = counts.get(key, 0) + 1
+    # a feature seen once says nothing that generalises, and doubles the model's size
+    rows = [{k: v for k, v in row.items() if counts[k] >= MIN_FEATURE_COUNT} for row in rows]
+    vec = DictVectorizer(sparse=True)
+    x = _int32(vec.fit_transform(rows))
+    model = LogisticRegression(C=c, solver="lbfgs", max_iter=3000)
+    model.fit(x, labels)
+    coef = np.asarray(model.coef_, dtype=np.float32)
+    intercept = np.asarray(model.intercept_, dtype=np.float32)
+    if coef.shape[0] == 1:  # binary: class 1 scores coef, class 0 scores 0
+        coef = np.vstack([np.zeros_like(coef[0]), coef[0]])
+        intercept = np.array([0.0, intercept[0]])
+    return _Linear(list(model.classes_), dict(vec.vocabulary_), coef.T.copy(), intercept)
+
+
+def train(examples: Sequence[Any], known_words: Any = None) -> FrameModel:
+    """Train the three classifiers on HuRIC examples (:class:`~kbengine.language.huric.HuricExample`).
+
+    ``known_words(example)`` returns the set of words that name something in the
+    example's map (default: the lexical references of its entities).
+    """
+    known_words = known_words or _map_words
+    model = FrameModel()
+    for ex in examples:
+        for w, lem in zip(ex.words, ex.lemmas):
+            if lem and w not in model.lemma_table:
+                model.lemma_table[w] = lem
+            if w not in model.sense_table:
+                model.sense_table[w] = wordnet.verb_senses(lem or w)
+    lu_rows, lu_y, fe_rows, fe_y, hd_rows, hd_y = [], [], [], [], [], []
+    for ex in examples:
+        vocab = known_words(ex)
+        s = model.sentence(ex.words, [w in vocab for w in ex.words])
+        gold = ["O"] * len(ex.words)
+        for fr in ex.frames:
+            for k, i in enumerate(fr.lexical_unit):
+                gold[i] = ("B-" if k == 0 else "I-") + fr.name
+        prev = "<s>"
+        for i in range(len(ex.words)):
+            lu_rows.append(_lu_features(s, i, prev))
+            lu_y.append(gold[i])
+            prev = gold[i]
+        targets = [fr.lexical_unit for fr in ex.frames]
+        for fr in ex.frames:
+            others = [t for t in targets if t != fr.lexical_unit]
+            skip = set(fr.lexical_unit) | {j for o in others for j in o}
+            tags = ["O"] * len(ex.words)
+            for el in fr.elements:
+                for k, i in enumerate(el.span):
+                    if i not in skip:
+                        tags[i] = ("B-" if k == 0 or el.span[k - 1] != i - 1 else "I-") + el.role
+                if len(el.span) > 1:
+                    for i in el.span:
+                        hd_rows.append(_head_features(s, el.span, i))
+                        hd_y.append(i == el.head)
+            prev = "<s>"
+            for i in range(len(ex.words)):
+                if i in skip:
+                    prev = "<lu>"
+                    continue
+                fe_rows.append(_fe_features(s, i, fr.lexical_unit, fr.name, others, prev))
+                fe_y.append(tags[i])
+                prev = tags[i]
+    model.lu = _fit(lu_rows, lu_y, 4.0)
+    model.fe = _fit(fe_rows, fe_y, 4.0)
+    model.head = _fit(hd_rows, hd_y, 1.0)
+    return model
+
+
+def _map_words(example: Any) -> set[str]:
+    words: set[str] = set()
+    for ent in example.entities:
+        for ref in ent.lexical_references:
+            words.update(ref.split())
+    return words
+
+
+#: The file of the model trained on the repository's HuRIC folder.
+MODEL_FILE = "frame_model.pkl"
+
+
+@lru_cache(maxsize=1)
+def default_model() -> FrameModel | None:
+    """The packaged model (None when the package was built without it)."""
+    try:
+        data = resources.files("kbengine.language").joinpath(f"data/{MODEL_FILE}").read_bytes()
+    except (FileNotFoundError, ModuleNotFoundError):
+        return None
+    return FrameModel.loads(data)

@@ -1,0 +1,106 @@
+"""Frames from the learned model, with referring expressions read by the grammar.
+
+The frame model (:mod:`kbengine.language.frame_model`) finds the frames of an utterance,
+their lexical units and the spans of their frame elements; each span is then read by the
+grammar as a referring expression (head class, properties, relations, pronouns: exact and
+explainable), and when the grammar cannot read a span, the expression is built from the
+span's semantic head alone (its class when the lexicon knows the word, else ``unknown``
+naming the word -- never a guess).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from kbengine.language.frame_model import FrameModel, PredictedFrame, split_words
+from kbengine.lexicon import Lexicon
+from kbengine.parser import (
+    UNSUPPORTED_FRAMES,
+    Frame,
+    ParseResult,
+    ParseStatus,
+    RefExpr,
+    _resolve_anaphora,
+    parse,
+)
+
+__all__ = ["LearnedParse", "element_expr", "parse_with_model"]
+
+#: Roles whose filler is a place or a region ("to the kitchen", "on the left of the bed").
+_PLACE_ROLES = frozenset({"Goal", "Location", "Place", "Path", "Area", "Ground", "Source"})
+#: Frames the model knows that the robot cannot carry out (recognised, never forced).
+MODEL_UNSUPPORTED = UNSUPPORTED_FRAMES | {"Attaching", "Being_in_category", "Manipulation",
+                                          "Perception_active"}
+_SOURCE_WORDS = ("from", "off", "out", "of", "inside")
+
+
+@dataclass
+class LearnedParse:
+    """What :func:`parse_with_model` returns: Sandy's parse and the model's own frames."""
+
+    result: ParseResult
+    predicted: list[PredictedFrame] = field(default_factory=list)
+    words: list[str] = field(default_factory=list)
+
+
+def element_expr(role: str, words: list[str], head: str, lexicon: Lexicon) -> RefExpr:
+    """The referring expression of a frame element's words, read by the grammar."""
+    text = " ".join(words)
+    attempts: list[tuple[str, str]] = []
+    if role in _PLACE_ROLES:
+        rest = list(words)
+        if role == "Source":
+            while rest and rest[0] in _SOURCE_WORDS:
+                rest.pop(0)
+            attempts.append(("find " + " ".join(rest), "Sought_entity"))
+        else:
+            attempts.append(("go " + text, "Goal"))
+            attempts.append(("go to " + text, "Goal"))
+    attempts.append(("find " + text, "Sought_entity"))
+    for sentence, key in attempts:
+        r = parse(sentence, lexicon)
+        if r.status == ParseStatus.PARSED and len(r.frames) == 1 and not r.unknown_words:
+            expr = r.frames[0].elements.get(key)
+            if expr is not None:
+                expr.text = text
+                return expr
+    entry = lexicon.lookup((head,))
+    if entry is not None and entry.kind == "class":
+        return RefExpr(text=text, head=entry.target, number=entry.number)
+    if entry is not None and entry.kind == "name":
+        return RefExpr(text=text, name=entry.target)
+    if head in ("me", "you", "it", "them", "him", "her", "us", "this", "that", "here",
+                "there", "yourself", "myself"):
+        return RefExpr(text=text, pronoun=head)
+    return RefExpr(text=text, unknown=head)
+
+
+def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> LearnedParse:
+    """Parse an utterance with the frame model; the elements' expressions by the grammar."""
+    words = split_words(utterance)
+    vocab = lexicon.vocabulary()
+    predicted = model.predict(words, [w in vocab for w in words])
+    frames: list[Frame] = []
+    for pf in predicted:
+        lu = " ".join(words[i] for i in pf.lexical_unit)
+        elements: dict[str, RefExpr] = {}
+        for el in pf.elements:
+            if el.role in elements:
+                continue
+            expr = element_expr(el.role, [words[i] for i in el.span], words[el.head], lexicon)
+            elements[el.role] = expr
+        frames.append(Frame(pf.name, lu, elements))
+    _resolve_anaphora(frames)
+    result = ParseResult(str(utterance), ParseStatus.NOT_UNDERSTOOD, tokens=list(words))
+    if not frames:
+        result.message = "I could not understand that"
+        return LearnedParse(result, predicted, words)
+    result.frames = frames
+    result.readings = [frames]
+    bad = next((f for f in frames if f.frame in MODEL_UNSUPPORTED), None)
+    if bad is not None:
+        result.status = ParseStatus.UNSUPPORTED
+        result.message = f"'{bad.lexical_unit}' ({bad.frame}) is not something I can do"
+    else:
+        result.status = ParseStatus.PARSED
+    return LearnedParse(result, predicted, words)

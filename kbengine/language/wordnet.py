@@ -1,0 +1,136 @@
+"""Lexical knowledge from WordNet 3.0 (lemmas, synonyms, hypernyms) for the parser.
+
+Sandy reads Debian's ``wordnet-base`` files (``/usr/share/wordnet``, installed by the
+Makefile's ``system`` target) with nltk's WordNet reader, offline: nothing is ever
+downloaded. The files are read once per process, when a word first needs them (about two
+seconds); every answer is memoised. Without the files every function answers as if
+WordNet knew nothing (the parser then relies on its own lexicon and suffix rules).
+
+>>> if available():
+...     assert lemma("fetching", "v") == "fetch"
+...     assert "telephone" in hypernym_words("cellphone")
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import warnings
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+__all__ = ["WORDNET_DIR", "available", "hypernym_words", "lemma", "synonyms", "verb_senses"]
+
+#: Where Debian's wordnet-base puts the WordNet 3.0 database (SANDY_WORDNET overrides).
+WORDNET_DIR = Path(os.environ.get("SANDY_WORDNET", "/usr/share/wordnet"))
+
+# The lexicographer files of WordNet 3.0 (lexnames(5WN)); Debian's package does not ship
+# the ``lexnames`` file nltk's reader expects, so the reader is given this list.
+_LEXNAMES = (
+    "adj.all", "adj.pert", "adv.all", "noun.Tops", "noun.act", "noun.animal",
+    "noun.artifact", "noun.attribute", "noun.body", "noun.cognition", "noun.communication",
+    "noun.event", "noun.feeling", "noun.food", "noun.group", "noun.location", "noun.motive",
+    "noun.object", "noun.person", "noun.phenomenon", "noun.plant", "noun.possession",
+    "noun.process", "noun.quantity", "noun.relation", "noun.shape", "noun.state",
+    "noun.substance", "noun.time", "verb.body", "verb.change", "verb.cognition",
+    "verb.communication", "verb.competition", "verb.consumption", "verb.contact",
+    "verb.creation", "verb.emotion", "verb.motion", "verb.perception", "verb.possession",
+    "verb.social", "verb.stative", "verb.weather", "adj.ppl",
+)  # fmt: skip
+_POS_NUMBER = {"noun": 1, "verb": 2, "adj": 3, "adv": 4}
+
+
+def available() -> bool:
+    """Whether the WordNet files are installed."""
+    return (WORDNET_DIR / "index.noun").is_file() and (WORDNET_DIR / "data.verb").is_file()
+
+
+@lru_cache(maxsize=1)
+def _reader() -> Any:
+    if not available():
+        return None
+    import nltk.data
+    from nltk.corpus.reader.wordnet import WordNetCorpusReader
+
+    class _DebianWordNet(WordNetCorpusReader):
+        """nltk's reader over Debian's files: the lexnames list given, English only."""
+
+        def open(self, file: str) -> Any:
+            if file == "lexnames":
+                return io.StringIO("".join(
+                    f"{i:02d}\t{name}\t{_POS_NUMBER[name.split('.')[0]]}\n"
+                    for i, name in enumerate(_LEXNAMES)))
+            return super().open(file)
+
+        def map_wn(self, version: str = "wordnet") -> None:
+            return None  # no mapping to other WordNet versions (multilingual data)
+
+    if str(WORDNET_DIR) not in nltk.data.path:
+        nltk.data.path.append(str(WORDNET_DIR))  # lets nltk's path check accept the folder
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "multilingual functions are not available"
+        return _DebianWordNet(str(WORDNET_DIR), None)
+
+
+@lru_cache(maxsize=8192)
+def lemma(word: str, pos: str = "n") -> str | None:
+    """The WordNet base form of ``word`` as part of speech ``pos`` (n, v, a, r), or None."""
+    wn = _reader()
+    if wn is None or not word.replace("-", "").replace("_", "").isalpha():
+        return None
+    return wn.morphy(word.lower(), pos)
+
+
+@lru_cache(maxsize=8192)
+def synonyms(word: str, pos: str = "n", senses: int = 2) -> tuple[str, ...]:
+    """The lemma names (words with spaces) of the first ``senses`` senses of ``word``."""
+    wn = _reader()
+    if wn is None:
+        return ()
+    out: list[str] = []
+    for syn in wn.synsets(word.lower().replace(" ", "_"), pos)[:senses]:
+        _add_names(out, syn)
+    return tuple(out)
+
+
+def _add_names(out: list[str], synset: Any) -> None:
+    """Append the synset's lemma names, as words with spaces, not yet in ``out``."""
+    for name in synset.lemma_names():
+        text = name.replace("_", " ").lower()
+        if text not in out:
+            out.append(text)
+
+
+@lru_cache(maxsize=8192)
+def hypernym_words(word: str, pos: str = "n", senses: int = 2, depth: int = 6
+                   ) -> tuple[str, ...]:
+    """The lemma names of the hypernyms of the first ``senses`` senses of ``word``, nearest
+    first, at most ``depth`` levels up ("cellphone" -> "telephone", "phone", ...)."""
+    wn = _reader()
+    if wn is None:
+        return ()
+    out: list[str] = []
+    for syn in wn.synsets(word.lower().replace(" ", "_"), pos)[:senses]:
+        frontier = [syn]
+        for _ in range(depth):
+            frontier = [h for s in frontier for h in s.hypernyms() + s.instance_hypernyms()]
+            for h in frontier:
+                _add_names(out, h)
+    return tuple(out)
+
+
+@lru_cache(maxsize=8192)
+def verb_senses(word: str, senses: int = 3) -> tuple[str, ...]:
+    """Names of the first verb senses of ``word`` and of their direct hypernyms
+    (``"grasp"`` -> ``("grasp.v.01", "hold.v.02", ...)``): features that let a verb never
+    seen in training act like the verbs of the same sense that were."""
+    wn = _reader()
+    if wn is None:
+        return ()
+    out: list[str] = []
+    for syn in wn.synsets(word.lower(), "v")[:senses]:
+        for s in (syn, *syn.hypernyms()):
+            if s.name() not in out:
+                out.append(s.name())
+    return tuple(out)
