@@ -2,7 +2,7 @@
 
 The thesis's command understanding chain was trained on spoken commands annotated with
 FrameNet frames (HuRIC). This module is Sandy's trained counterpart, used where the
-grammar (:mod:`kbengine.parser`) cannot read what people say: three linear classifiers
+grammar (:mod:`kbengine.language.parser`) cannot read what people say: three linear classifiers
 (scikit-learn logistic regression, deterministic) over the words of the utterance:
 
 1. **lexical units** -- each token is tagged ``B-Frame`` / ``I-Frame`` / ``O``, left to

@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from kbengine.language.frame_model import FrameModel, PredictedFrame, split_words
-from kbengine.lexicon import Lexicon
-from kbengine.parser import (
+from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import (
     UNSUPPORTED_FRAMES,
     Frame,
     ParseResult,
