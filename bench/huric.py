@@ -30,8 +30,8 @@ from pathlib import Path
 # bench/qsr.py must not shadow the qsr package
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
 
-from kbengine.language.grounding import ground  # noqa: E402
 from kbengine.language.frame_model import FrameModel, train  # noqa: E402
+from kbengine.language.grounding import ground  # noqa: E402
 from kbengine.language.huric import entity_name, fold_of, load_corpus, semantic_map_of  # noqa: E402
 from kbengine.language.learned_parse import parse_with_model  # noqa: E402
 from kbengine.language.parser import ParseStatus  # noqa: E402

@@ -196,8 +196,8 @@ def semantic_map_of(example: HuricExample) -> HuricMap:
     is the speaker."""
     import qsr
     from kbengine.kb import KnowledgeBase
-    from kbengine.language.lexicon import Lexicon
     from kbengine.kb.terms import Change
+    from kbengine.language.lexicon import Lexicon
 
     kb = KnowledgeBase()
     changes: list[Change] = []
