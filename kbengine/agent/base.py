@@ -10,14 +10,20 @@ from typing import IO, Any
 
 import numpy as np
 
+import planner
+import planner.pnp as pnp
 import qsr
 import sim2d
 from kbengine.agent.beliefs import Beliefs
 from kbengine.kb.engine import KnowledgeBase
+from kbengine.language.grounding.result import GroundingResult
 from kbengine.language.lexicon import Lexicon
+from kbengine.language.parser import ParseResult
 from kbengine.scenario.format import Scenario
+from kbengine.semantic_map.events import EventLog
+from kbengine.semantic_map.model import SemanticMap
 
-__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact"]
+__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact", "world_holds"]
 
 #: Seconds of simulated time per control tick.
 TICK = 0.1
@@ -40,8 +46,8 @@ class Trace:
 class Pending:
     """A clarification question waiting for the person's answer."""
 
-    result: Any
-    parse: Any
+    result: GroundingResult
+    parse: ParseResult
     speaker: str | None
     utterance: str
 
@@ -61,16 +67,16 @@ class RobotBase:
     geometry: dict[str, qsr.Region]
     beliefs: Beliefs
     lexicon: Lexicon
-    smap: Any
+    smap: SemanticMap | None
     event_log: Path | None
     pending: Pending | None
     alias: dict[str, str]
     plans: list[list[str]]
-    last_net: Any
-    last_snapshot: Any
+    last_net: pnp.PetriNetPlan | None
+    last_snapshot: planner.Snapshot | None
     last_goals: list[tuple[str, ...]]
-    last_grounding: Any
-    _log: Any
+    last_grounding: GroundingResult | None
+    _log: EventLog | None
     _speaker: str | None
     _failure: str | None
     _regions: dict[str, str]
@@ -80,3 +86,12 @@ class RobotBase:
 def fmt_fact(fact: Iterable[Any]) -> str:
     pred, *args = tuple(fact)
     return f"{pred}({', '.join(str(a) for a in args)})"
+
+
+def world_holds(world: sim2d.World, fact: tuple[str, ...]) -> bool:
+    """Whether the world fact ``(predicate, *args)`` holds (written by :func:`planner.format_fact`).
+
+    Only execution monitoring and the runner ask the world (what a real robot's own sensors,
+    odometry and gripper would tell it); beliefs come from the KB.
+    """
+    return world.holds(planner.format_fact(fact))

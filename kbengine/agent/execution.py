@@ -9,11 +9,13 @@ from typing import Any
 import planner
 import planner.pnp as pnp
 from kbengine.agent.actions import KBAction
-from kbengine.agent.base import TICK, RobotBase, fmt_fact
+from kbengine.agent.base import TICK, RobotBase, fmt_fact, world_holds
 from kbengine.agent.goals import drop_implied
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.errors import KBError
 from kbengine.kb.terms import Var
+from kbengine.language.grounding.result import GroundingResult
+from kbengine.language.parser import Frame
 
 __all__ = ["Execution"]
 
@@ -41,7 +43,7 @@ class Execution(RobotBase):
     #: near, hand full -- say nothing about where it is).
     ABSENCE_FAILURES = (None, "object_missing", "not_found")
 
-    def execute(self, result: Any, frames: Sequence[Any], speaker: str | None) -> CommandOutcome:
+    def execute(self, result: GroundingResult, frames: Sequence[Frame], speaker: str | None) -> CommandOutcome:
         """Plan the grounded command and run its Petri Net Plan in the world, replanning on failure."""
         roles = dict(result.roles)
         hypothetical = dict(getattr(result, "hypothetical", {}) or {})
@@ -52,7 +54,7 @@ class Execution(RobotBase):
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
-            return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
+            return CommandOutcome(CommandStatus.FAILED, reply, grounded=roles, failures=["no goal for this command"])
         first_plan: list[str] = []
         failures: list[str] = []
         deadline = self.world.time + COMMAND_TIME_LIMIT
@@ -64,11 +66,11 @@ class Execution(RobotBase):
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
                 reply = "I could not do it: " + (fails[-1] if fails else "no plan")
                 self.narrate(f"Sandy: {reply}")
-                return CommandOutcome("failed", reply, grounded=grounded, plan=first_plan, failures=failures)
+                return CommandOutcome(CommandStatus.FAILED, reply, grounded=grounded, plan=first_plan, failures=failures)
         grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
         reply = "Done."
         self.narrate("Sandy: done.")
-        return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+        return CommandOutcome(CommandStatus.DONE, reply, grounded=grounded, plan=first_plan, failures=failures)
 
     def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
@@ -113,7 +115,7 @@ class Execution(RobotBase):
             self.narrate(f"Sandy replans from what it knows now ({failure})")
         return "failed", first, failures + ["too many replans"]
 
-    def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
+    def _run_net(self, net: pnp.PetriNetPlan, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
         self._speaker = speaker
         executor = pnp.Executor(net, self._make_action, self._condition,
@@ -168,11 +170,11 @@ class Execution(RobotBase):
         name, args = self._call(call)
         world = self.world
         if name == "goto":
-            ok = world.holds(f"near(robot, {args[0]})") if world.has(args[0]) else True
+            ok = world_holds(world, ("near", "robot", args[0])) if world.has(args[0]) else True
         elif name in ("pick", "take_out", "receive"):
-            ok = world.holds(f"holding(robot, {args[0]})")
+            ok = world_holds(world, ("holding", "robot", args[0]))
         elif name in ("place", "put_in", "handover"):
-            ok = not world.holds(f"holding(robot, {args[0]})")
+            ok = not world_holds(world, ("holding", "robot", args[0]))
         else:
             ok = True
         if not ok:
@@ -206,7 +208,7 @@ class Execution(RobotBase):
         if name in ("handover", "receive") and len(args) == 2:
             person = args[1]
             if person in self.world.people and not self.world.people[person].attention \
-                    and self.world.holds(f"near(robot, {person})") and "attention" not in notes:
+                    and world_holds(self.world, ("near", "robot", person)) and "attention" not in notes:
                 notes.add("attention")
                 front = "in front of" if self.world.in_front_of("robot", person) else "beside"
                 self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")
