@@ -222,6 +222,8 @@ class FrameModel:
     lemma_table: dict[str, str] = field(default_factory=dict)
     #: WordNet verb senses of the training words (unseen words ask WordNet itself)
     sense_table: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    #: frame -> WordNet senses of the verbs that evoked it in training
+    unit_senses: dict[str, frozenset[str]] = field(default_factory=dict)
     lu: _Linear | None = None
     fe: _Linear | None = None
     head: _Linear | None = None
@@ -283,6 +285,14 @@ class FrameModel:
             prev = tag
         return tags
 
+    def evokes(self, frame: str, word: str) -> bool:
+        """Whether ``word`` is a verb of ``frame``: it evoked the frame in training, or
+        shares a WordNet sense with a verb that did ("seize" with "grab")."""
+        word = word.lower()
+        lemma = self.lemma_table.get(word) or _lemma(word)
+        mine = set(self.sense_table.get(word, ())) | set(wordnet.verb_closure(lemma))
+        return bool(mine & self.unit_senses.get(frame, frozenset()))
+
     def _most_likely_unit(self, s: _Sentence) -> list[str]:
         """Every command evokes a frame: the token most likely to begin one does."""
         best: tuple[float, int, str] | None = None
@@ -307,15 +317,17 @@ class FrameModel:
     # ------------------------------------------------------------------ files
     def dumps(self) -> bytes:
         """The model as bytes (pickle of the fitted scikit-learn estimators)."""
-        return pickle.dumps({"format": 1, "lemma_table": self.lemma_table,
-                             "sense_table": self.sense_table, "lu": self.lu,
+        return pickle.dumps({"format": 2, "lemma_table": self.lemma_table,
+                             "sense_table": self.sense_table, "unit_senses": self.unit_senses,
+                             "lu": self.lu,
                              "fe": self.fe, "head": self.head}, protocol=4)
 
     @staticmethod
     def loads(data: bytes) -> FrameModel:
         """The model of :meth:`dumps` (only the package's own file is ever loaded)."""
         d = pickle.load(io.BytesIO(data))  # noqa: S301 - the package's own model file
-        return FrameModel(d["lemma_table"], d["sense_table"], d["lu"], d["fe"], d["head"])
+        return FrameModel(d["lemma_table"], d["sense_table"], d["unit_senses"], d["lu"],
+                          d["fe"], d["head"])
 
 
 def _int32(x: Any) -> Any:
@@ -397,6 +409,13 @@ def train(examples: Sequence[Any], known_words: Any = None) -> FrameModel:
                 model.lemma_table[w] = lem
             if w not in model.sense_table:
                 model.sense_table[w] = wordnet.verb_senses(lem or w)
+    senses: dict[str, set[str]] = {}
+    for ex in examples:
+        for fr in ex.frames:
+            for i in fr.lexical_unit:
+                senses.setdefault(fr.name, set()).update(
+                    model.sense_table.get(ex.words[i], ()))
+    model.unit_senses = {k: frozenset(v) for k, v in sorted(senses.items())}
     lu_rows, lu_y, fe_rows, fe_y, hd_rows, hd_y = [], [], [], [], [], []
     for ex in examples:
         vocab = known_words(ex)

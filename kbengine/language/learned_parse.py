@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from kbengine.language.anaphora import resolve_anaphora
 from kbengine.language.frame_model import FrameModel, PredictedFrame, split_words
 from kbengine.language.lexicon import Lexicon
 from kbengine.language.parser import (
@@ -20,7 +21,6 @@ from kbengine.language.parser import (
     ParseResult,
     ParseStatus,
     RefExpr,
-    _resolve_anaphora,
     parse,
 )
 
@@ -29,8 +29,17 @@ __all__ = ["LearnedParse", "element_expr", "parse_with_model"]
 #: Roles whose filler is a place or a region ("to the kitchen", "on the left of the bed").
 _PLACE_ROLES = frozenset({"Goal", "Location", "Place", "Path", "Area", "Ground", "Source"})
 #: Frames the model knows that the robot cannot carry out (recognised, never forced).
-MODEL_UNSUPPORTED = UNSUPPORTED_FRAMES | {"Attaching", "Being_in_category", "Manipulation",
-                                          "Perception_active"}
+MODEL_UNSUPPORTED = UNSUPPORTED_FRAMES | {"Attaching", "Being_in_category", "Change_direction",
+                                          "Releasing"}
+#: HuRIC frames the robot carries out as one of its own: (frame, {HuRIC role: its role}).
+AS_ROBOT_FRAME = {
+    "Arriving": ("Motion", {"Goal": "Goal"}),
+    "Manipulation": ("Taking", {"Entity": "Theme"}),
+    "Perception_active": ("Inspecting", {"Phenomenon": "Ground"}),
+}
+#: Roles whose filler is no entity of the map ("slowly", "on", "left", "by 60 degrees").
+_IGNORED_ROLES = frozenset({"Manner", "Speed", "Degree", "Desired_state", "Operational_state",
+                            "Direction", "Angle", "Unwanted_entity"})
 _SOURCE_WORDS = ("from", "off", "out", "of", "inside")
 
 
@@ -58,12 +67,23 @@ def element_expr(role: str, words: list[str], head: str, lexicon: Lexicon) -> Re
             attempts.append(("go to " + text, "Goal"))
     attempts.append(("find " + text, "Sought_entity"))
     for sentence, key in attempts:
-        r = parse(sentence, lexicon)
+        r = parse(sentence, lexicon, grammar_only=True)
         if r.status == ParseStatus.PARSED and len(r.frames) == 1 and not r.unknown_words:
             expr = r.frames[0].elements.get(key)
             if expr is not None:
                 expr.text = text
                 return expr
+    if any(w.isdigit() for w in words):
+        return RefExpr(text=text, unknown=text)  # "box 7": a name nobody knows
+    vocab = lexicon.vocabulary()
+    core = list(words)
+    while len(core) > 1 and core[-1] not in vocab:
+        core.pop()  # "the book real quick": words after the phrase that nobody knows
+    if len(core) < len(words):
+        expr = element_expr(role, core, head if head in core else core[-1], lexicon)
+        if expr.unknown is None:
+            expr.text = text
+            return expr
     entry = lexicon.lookup((head,))
     if entry is not None and entry.kind == "class":
         return RefExpr(text=text, head=entry.target, number=entry.number)
@@ -85,12 +105,18 @@ def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> Lea
         lu = " ".join(words[i] for i in pf.lexical_unit)
         elements: dict[str, RefExpr] = {}
         for el in pf.elements:
-            if el.role in elements:
+            if el.role in elements or el.role in _IGNORED_ROLES:
                 continue
             expr = element_expr(el.role, [words[i] for i in el.span], words[el.head], lexicon)
             elements[el.role] = expr
-        frames.append(Frame(pf.name, lu, elements))
-    _resolve_anaphora(frames)
+        name = pf.name
+        if name == "Releasing" and "Goal" in elements:
+            name = "Placing"  # "drop the vase in the box": put it there
+        elif name in AS_ROBOT_FRAME:
+            name, roles = AS_ROBOT_FRAME[name]
+            elements = {roles.get(k, k): v for k, v in elements.items()}
+        frames.append(Frame(name, lu, elements))
+    resolve_anaphora(frames)
     result = ParseResult(str(utterance), ParseStatus.NOT_UNDERSTOOD, tokens=list(words))
     if not frames:
         result.message = "I could not understand that"

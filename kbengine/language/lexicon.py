@@ -34,6 +34,11 @@ BUILTIN_COLORS = (
 #: Size adjectives (property ``size``).
 BUILTIN_SIZES = ("big", "small", "large", "little", "tiny", "huge", "tall", "short")
 
+#: Classes too general for a WordNet relation to name them ("gizmo" is no "object").
+_GENERAL = frozenset({"thing", "object", "physical_thing", "abstract_thing", "location",
+                      "entity", "artifact", "connecting_architecture", "affordance",
+                      "spatial_abstraction", "size", "position", "shape", "bounding_box"})
+
 #: Irregular plurals of English nouns a service robot meets.
 _IRREGULAR_PLURALS = {
     "person": "people", "man": "men", "woman": "women", "child": "children",
@@ -219,6 +224,39 @@ class Lexicon:
     def vocabulary(self) -> set[str]:
         """Every single word that occurs in a phrase (for fuzzy matching)."""
         return {w for ph in self.entries for w in ph}
+
+    def kind_of(self, word: str) -> str | None:
+        """What kind of word ``word`` is: a property key (``"color"``), ``"class"``,
+        ``"name"``, or None (repairs "the red mug, I mean blue")."""
+        entry = self.entries.get((word,))
+        if entry is None:
+            return None
+        return entry.target if entry.kind == "property" else entry.kind
+
+    def related_class(self, word: str) -> LexEntry | None:
+        """The class entry WordNet relates to a word the lexicon lacks: its lemma
+        ("cups" -> "cup"), a synonym or a near hypernym that is a class word ("cellphone"
+        -> phone), or the one class word it is a near hypernym of ("refrigerator" ->
+        fridge). None when WordNet is missing or the relation is not unique."""
+        from kbengine.language import wordnet
+
+        if len(word) < 3 or not word.isalpha() or not wordnet.available():
+            return None
+        lemma = wordnet.lemma(word, "n")
+        if lemma is None:
+            return None
+        number = "sg" if lemma == word else "pl"
+        classes = {" ".join(p): e.target for p, e in self.entries.items()
+                   if e.kind == "class" and e.number == "sg" and e.target not in _GENERAL}
+        if lemma in classes:
+            return LexEntry("class", classes[lemma], number)
+        near = set(wordnet.synonyms(lemma, senses=1)) | set(wordnet.hypernym_words(
+            lemma, senses=1, depth=2))
+        found = {classes[w] for w in near if w in classes}
+        if not found:
+            found = {c for w, c in classes.items()
+                     if lemma in wordnet.hypernym_words(w, senses=1, depth=1)}
+        return LexEntry("class", found.pop(), number) if len(found) == 1 else None
 
     def class_words(self) -> dict[str, str]:
         """Singular phrase text -> class."""

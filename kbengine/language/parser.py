@@ -6,10 +6,9 @@ a superlative and spatial relations to other referring expressions, or a pronoun
 
 The pipeline:
 
-1. normalise: lower case, contractions split (``Daniele's`` -> ``daniele 's``), fillers
-   dropped (:data:`FILLERS`);
-2. correct misheard words against the grammar's words and the lexicon (fuzzy matching,
-   ratio >= :data:`FUZZY_CUTOFF`; corrections are reported);
+1. normalise: lower case, contractions split, fillers dropped (:data:`FILLERS`),
+   repetitions and self-corrections repaired (:mod:`~kbengine.language.repair`);
+2. correct misheard words (Damerau distance, then difflib ratio >= :data:`FUZZY_CUTOFF`);
 3. tag the phrases the :class:`~kbengine.language.lexicon.Lexicon` knows (longest match first):
    ``sg.slotted_screwdriver``, ``pl.bottle``, ``name.platform_a``, ``adj.color.yellow``;
    a word nobody knows becomes ``unk.WORD``;
@@ -52,7 +51,9 @@ from lark import Lark, Token, Tree
 from lark.exceptions import LarkError
 from lark.visitors import CollapseAmbiguities
 
+from kbengine.language.anaphora import resolve_anaphora as _resolve_anaphora
 from kbengine.language.lexicon import LexEntry, Lexicon
+from kbengine.language.repair import correct_typo, repair_words
 
 #: Words dropped anywhere: politeness and hesitation carry no command content.
 FILLERS = frozenset({
@@ -93,6 +94,8 @@ class ParseStatus(enum.Enum):
     """The utterance is a request the robot recognises but cannot carry out."""
     NOT_UNDERSTOOD = "not_understood"
     """The grammar cannot read the utterance; ``message`` names the unknown words."""
+    QUESTION = "question"
+    """A question about the map ("where is the book?"); ``query`` says what is asked."""
 
 
 @dataclass
@@ -160,7 +163,8 @@ class RefExpr:
     def is_region(self) -> bool:
         """A bare spatial region ("to the left of the table"): relations, nothing else."""
         return (self.head is None and self.name is None and self.pronoun is None
-                and self.implicit is None and bool(self.relations))
+                and self.implicit is None and self.unknown is None and self.owner is None
+                and not self.properties and bool(self.relations))
 
     def to_json(self) -> dict[str, Any]:
         """The JSON form of spec/cli.md (``text``, ``head``, ``name``, ``properties``,
@@ -216,6 +220,8 @@ class ParseResult:
     unknown_words: list[str] = field(default_factory=list)
     corrections: list[tuple[str, str]] = field(default_factory=list)
     tokens: list[str] = field(default_factory=list)
+    #: the question (:class:`kbengine.language.queries.Query`) when status is QUESTION
+    query: Any = None
 
     def to_json(self) -> dict[str, Any]:
         """The JSON document of ``sandy parse``."""
@@ -289,11 +295,13 @@ def _correct(words: list[str], vocab: set[str], by_len: dict[int, list[str]],
              corrections: list[tuple[str, str]]) -> list[str]:
     out: list[str] = []
     for w in words:
-        if w in vocab or w.isdigit() or w.startswith("'") or len(w) < 4:
+        if w in vocab or w.isdigit() or w.startswith("'") or len(w) < 3:
             out.append(w)
             continue
         pool = [v for n in range(len(w) - 2, len(w) + 3) for v in by_len.get(n, ())]
-        match = difflib.get_close_matches(w, pool, n=1, cutoff=FUZZY_CUTOFF)
+        fixed = correct_typo(w, pool)  # swapped letters count as one edit (Damerau)
+        match = [fixed] if fixed else (
+            difflib.get_close_matches(w, pool, n=1, cutoff=FUZZY_CUTOFF) if len(w) >= 4 else [])
         if match:
             corrections.append((w, match[0]))
             out.append(match[0])
@@ -328,7 +336,7 @@ def tokenize(utterance: str, lexicon: Lexicon, *, correct: bool = True
     lexicon's noun after a determiner, a possessive or an adjective, else as the grammar's.
     """
     keywords = grammar_words()
-    words = normalise(utterance)
+    words = repair_words(normalise(utterance), lexicon.kind_of)
     corrections: list[tuple[str, str]] = []
     if correct:
         vocab = set(keywords) | lexicon.vocabulary()
@@ -362,6 +370,8 @@ def tokenize(utterance: str, lexicon: Lexicon, *, correct: bool = True
             toks.append(_Tok(w, w))
         elif w.isdigit():
             toks.append(_Tok(w, f"num.{w}"))
+        elif (related := lexicon.related_class(w)) is not None:
+            toks.append(_Tok(w, f"{related.number}.{related.target}"))  # WordNet
         else:
             toks.append(_Tok(w, f"unk.{_atom(w.strip(chr(39)))}"))
         i += 1
@@ -372,7 +382,6 @@ def tokenize(utterance: str, lexicon: Lexicon, *, correct: bool = True
 _REL_ALIASES = {f"rel_{r}": r for r in RELATIONS}
 _SPEAKER_PRONOUNS = ("me", "myself", "us")
 _ROBOT_PRONOUNS = ("you", "yourself")
-_ANAPHORS = ("it", "them", "those", "these", "him", "her", "they")
 _PLURAL_PRONOUNS = ("them", "those", "these", "they", "us")
 
 
@@ -625,37 +634,6 @@ def _rel_of(sub: dict[str, Tree]) -> str:
     return "on"
 
 
-def _resolve_anaphora(frames: list[Frame]) -> None:
-    """Link "it"/"them" in a later clause to the Theme (or Sought_entity) before it."""
-    for i, frame in enumerate(frames):
-        if i == 0:
-            continue
-        for expr in _all_exprs(frame):
-            if expr.pronoun in _ANAPHORS and expr.antecedent is None:
-                for j in range(i - 1, -1, -1):
-                    prev = frames[j].elements
-                    role = next((r for r in ("Theme", "Sought_entity") if r in prev), None)
-                    if role is not None:
-                        expr.antecedent = (j, role)
-                        break
-
-
-def _all_exprs(frame: Frame) -> list[RefExpr]:
-    out: list[RefExpr] = []
-
-    def walk(e: RefExpr) -> None:
-        out.append(e)
-        for r in e.relations:
-            for g in r.grounds:
-                walk(g)
-        if e.owner is not None:
-            walk(e.owner)
-
-    for e in frame.elements.values():
-        walk(e)
-    return out
-
-
 def _reading_key(frames: list[Frame]) -> tuple[int, int]:
     """Order readings: a Bringing to the speaker before putting the object somewhere,
     then relations attached to the nearest noun (more nested relations first)."""
@@ -666,14 +644,19 @@ def _reading_key(frames: list[Frame]) -> tuple[int, int]:
 
 
 # --------------------------------------------------------------------------- API
-def parse(utterance: str, lexicon: Lexicon) -> ParseResult:
+def parse(utterance: str, lexicon: Lexicon, *, grammar_only: bool = False) -> ParseResult:
     """Parse an utterance into frames (thesis 6.2.1); never raises on any text.
 
-    Returns a :class:`ParseResult` whose ``status`` is PARSED, UNSUPPORTED or
-    NOT_UNDERSTOOD.
+    Returns a :class:`ParseResult` whose ``status`` is PARSED, UNSUPPORTED, QUESTION or
+    NOT_UNDERSTOOD. Questions and what the grammar cannot read go to
+    :func:`kbengine.language.people.understand` unless ``grammar_only``.
     """
+    from kbengine.language import people  # questions and the frame model (they import this)
+
     try:
-        return _parse(utterance, lexicon)
+        if grammar_only:
+            return _parse(utterance, lexicon)
+        return people.understand(utterance, lexicon, _parse)
     except RecursionError:
         return ParseResult(str(utterance), ParseStatus.NOT_UNDERSTOOD,
                            message="the sentence is too long for me")

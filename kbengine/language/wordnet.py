@@ -20,7 +20,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["WORDNET_DIR", "available", "hypernym_words", "lemma", "synonyms", "verb_senses"]
+__all__ = ["WORDNET_DIR", "available", "hypernym_words", "lemma", "synonyms", "verb_closure",
+           "verb_senses"]
 
 #: Where Debian's wordnet-base puts the WordNet 3.0 database (SANDY_WORDNET overrides).
 WORDNET_DIR = Path(os.environ.get("SANDY_WORDNET", "/usr/share/wordnet"))
@@ -133,4 +134,19 @@ def verb_senses(word: str, senses: int = 3) -> tuple[str, ...]:
         for s in (syn, *syn.hypernyms()):
             if s.name() not in out:
                 out.append(s.name())
+    return tuple(out)
+
+
+@lru_cache(maxsize=8192)
+def verb_closure(word: str, senses: int = 3, depth: int = 2) -> tuple[str, ...]:
+    """The first verb senses of ``word`` and their hypernyms up to ``depth`` levels."""
+    wn = _reader()
+    if wn is None:
+        return ()
+    out: list[str] = []
+    frontier = list(wn.synsets(word.lower(), "v")[:senses])
+    for level in range(depth + 1):
+        out.extend(s.name() for s in frontier if s.name() not in out)
+        if level < depth:
+            frontier = [h for s in frontier for h in s.hypernyms()]
     return tuple(out)

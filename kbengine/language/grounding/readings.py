@@ -102,6 +102,12 @@ def ground(parse: ParseResult, kb: Any, geometry: Mapping[str, Any] | None = Non
     geometry = geometry or {}
     base = GroundingResult(GroundingStatus.NOT_UNDERSTOOD, parse=parse, speaker=speaker,
                            robot=robot, use_qsr=use_qsr, fixed=dict(fixed or {}))
+    if parse.status == ParseStatus.QUESTION and parse.query is not None:
+        from kbengine.language.grounding.answers import answer_query
+
+        base.status = GroundingStatus.ANSWERED
+        base.message = answer_query(parse.query, kb, geometry, speaker=speaker, robot=robot)
+        return base
     if parse.status == ParseStatus.NOT_UNDERSTOOD or not parse.readings:
         base.message = parse.message or "Sorry, I did not understand."
         return base

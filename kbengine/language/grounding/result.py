@@ -39,6 +39,8 @@ class GroundingStatus(enum.StrEnum):
     """The request is outside the robot's repertoire ("turn on the light")."""
     NOT_UNDERSTOOD = "not_understood"
     """The parser could not read the utterance; ``message`` names the unknown words."""
+    ANSWERED = "answered"
+    """A question about the map, answered in words (``message``); nothing to plan."""
 
 
 @dataclass
