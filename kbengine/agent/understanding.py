@@ -101,6 +101,10 @@ class Understanding(RobotBase):
         roles = dict(result.roles)
         for line in explanation_lines(result):
             self.narrate("  " + line)
+        if status is GroundingStatus.ANSWERED:  # a question about the map: no plan
+            reply = result.message or "I don't know."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome(CommandStatus.ANSWERED, reply)
         if status is GroundingStatus.AMBIGUOUS:
             self.pending = Pending(result, parsed, speaker, utterance)
             question = result.question or "Which one do you mean?"

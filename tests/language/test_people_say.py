@@ -115,3 +115,10 @@ def test_wordnet_synonyms_and_hypernyms_name_known_classes() -> None:
     assert r.frames[0].elements["Theme"].head == "phone"
     r = parse("go to the refrigerator", lex)
     assert r.frames[0].elements["Goal"].head == "fridge"
+
+
+def test_the_robot_answers_a_question_as_a_step_with_status_answered() -> None:
+    world = World("home")
+    outcome = world.robot.hear("where is the phone?", speaker="daniele")
+    assert outcome.status == "answered"
+    assert "side table 1" in outcome.reply.lower() and not outcome.plan
