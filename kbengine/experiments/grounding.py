@@ -142,6 +142,10 @@ class GroundingParameters:
     runs: int = 5
     seed: int = 1
     mode: str = "oracle"
+    #: the landmarks (and so the architecture) are in the map from the start
+    landmarks_known: bool = False
+    #: without QSR, a command whose relation cannot be checked counts as not grounded
+    strict_relations: bool = False
 
     def validate(self) -> None:
         """Raise :class:`~kbengine.errors.KBInputError` naming the first bad parameter."""
@@ -279,11 +283,14 @@ def _copy(value: Any) -> Any:
 
 # --------------------------------------------------------------------------- the model
 def predicted_success(layout: Layout, command: Command, known: Iterable[str], *,
-                      use_qsr: bool) -> bool:
+                      use_qsr: bool, strict_relations: bool = False) -> bool:
     """Whether the grounder grounds ``command`` to its target with ``known`` instances in
-    the semantic map (the set model of the module docstring)."""
+    the semantic map (the set model of the module docstring); with ``strict_relations``
+    a relation that is not checked (no QSR) makes the command fail."""
     known = set(known)
     if command.target not in known:
+        return False
+    if strict_relations and not use_qsr and command.relation is not None:
         return False
     if command.landmark is None:
         return not any(s in known for s in layout.siblings(command.target))
@@ -347,6 +354,7 @@ class _Run:
         self.known: list[str] = []
         self.parses = parses if parses is not None else _ParseCache()
         self._oracle = [oracle_parse(c) for c in commands] if mode == "oracle" else None
+        self.strict_relations = False
 
     def insert(self, name: str, time_step: int) -> None:
         """A perfect event for one instance through phi_ISM (Alg. 4)."""
@@ -382,7 +390,8 @@ class _Run:
         for command, parsed in zip(self.commands, parses):
             result = ground(parsed, self.reader, self.geometry, speaker=None, use_qsr=use_qsr,
                             learn=False)
-            out.append(result.status is GroundingStatus.GROUNDED
+            unchecked = self.strict_relations and not use_qsr and command.relation is not None
+            out.append(result.status is GroundingStatus.GROUNDED and not unchecked
                        and result.roles.get("Goal") == command.target)
         return out
 
@@ -414,20 +423,27 @@ def run_grounding_experiment(
     commands = generate_commands(layout, n_commands=params.commands,
                                  ambiguous_fraction=params.ambiguity, seed=params.seed)
     rng = np.random.default_rng(params.seed)
-    names = [i.name for i in layout.instances]
-    steps = params.instances - params.left_out + 1  # known = 0 ... instances - left_out
+    landmarks = sorted({c.landmark for c in commands if c.landmark is not None})
+    given = landmarks if params.landmarks_known else []
+    names = [i.name for i in layout.instances if i.name not in given]
+    steps = len(names) - min(params.left_out, len(names)) + 1  # known = 0 ... n - left_out
     rows: list[dict[str, Any]] = []
     with_qsr = np.zeros((params.runs, steps))
     without_qsr = np.zeros((params.runs, steps))
     mismatches: list[str] = []
     groundings = 0
     parses = _ParseCache(parse_cache)
+    orders: list[list[str]] = []
     for run in range(params.runs):
         order = [names[i] for i in rng.permutation(len(names))]
-        cut = len(order) - params.left_out
+        cut = len(order) - min(params.left_out, len(order))
         inserted, left_out = order[:cut], order[cut:]
+        orders.append(inserted)
         trial = _Run(layout, commands, params.mode, parses, kb_cache=kb_cache)
+        trial.strict_relations = params.strict_relations
         try:
+            for name in given:  # in the map from the start, not counted as known
+                trial.insert(name, 0)
             for known in range(steps):
                 if known > 0:
                     trial.insert(inserted[known - 1], known)
@@ -439,7 +455,8 @@ def run_grounding_experiment(
                 without_qsr[run, known] = sum(ok_without) / len(commands)
                 for c, a, b in zip(commands, ok_with, ok_without):
                     for flag, use in ((a, True), (b, False)):
-                        if flag != predicted_success(layout, c, trial.known, use_qsr=use):
+                        if flag != predicted_success(layout, c, trial.known, use_qsr=use,
+                                                     strict_relations=params.strict_relations):
                             mismatches.append(f"run {run} known {known} "
                                               f"{'with' if use else 'without'} QSR: '{c.text}'")
                 rows.append({"run": run, "known": known,
@@ -485,9 +502,66 @@ def run_grounding_experiment(
         "elapsed_s": round(elapsed, 3),
         "groundings_per_s": round(groundings / elapsed, 1) if elapsed > 0 else None,
     }
-    summary["notes"] = notes_for(summary, layout, commands)
+    summary["readings"] = other_readings(layout, commands, params, rng_seed=params.seed)
+    summary["notes"] = notes_for(summary, layout, commands) + readings_notes(summary)
     summary["rows"] = rows
     return summary
+
+
+def reading_curve(layout: Layout, commands: Sequence[Command], params: GroundingParameters,
+                  *, landmarks_known: bool, strict_relations: bool) -> dict[str, Any]:
+    """One reading of the experiment by the set model (exact for the grounder: the
+    measured runs show no mismatch) over ``params.runs`` seeded insertion orders: the mean
+    curves with and without QSR, and the R^2 of a line and of a parabola fitted to each."""
+    rng = np.random.default_rng(params.seed)
+    landmarks = sorted({c.landmark for c in commands if c.landmark is not None})
+    given = landmarks if landmarks_known else []
+    names = [i.name for i in layout.instances if i.name not in given]
+    steps = len(names) - min(params.left_out, len(names)) + 1
+    w = np.zeros((params.runs, steps))
+    wo = np.zeros((params.runs, steps))
+    for run in range(params.runs):
+        order = [names[i] for i in rng.permutation(len(names))]
+        for k in range(steps):
+            known = list(given) + order[:k]
+            for use, arr in ((True, w), (False, wo)):
+                arr[run, k] = sum(predicted_success(layout, c, known, use_qsr=use,
+                                                    strict_relations=strict_relations)
+                                  for c in commands) / len(commands)
+    x = np.arange(steps, dtype=float)
+    out: dict[str, Any] = {"known": list(range(steps))}
+    for key, arr in (("with_qsr", w), ("without_qsr", wo)):
+        mean = arr.mean(axis=0)
+        out[key] = [_r(v) for v in mean]
+        out[f"{key}_std"] = [_r(v) for v in arr.std(axis=0)]
+        out[f"{key}_r2_line"] = _r(_fit_r2(x, mean, 1)) if steps > 2 else None
+        out[f"{key}_r2_parabola"] = _r(_fit_r2(x, mean, 2)) if steps > 3 else None
+    return out
+
+
+def other_readings(layout: Layout, commands: Sequence[Command], params: GroundingParameters,
+                   *, rng_seed: int) -> dict[str, Any]:
+    """The default reading and the two others, side by side (set model, same seeds)."""
+    del rng_seed  # the orders follow params.seed, as the measured runs do
+    return {name: reading_curve(layout, commands, params, landmarks_known=lk,
+                                strict_relations=sr)
+            for name, lk, sr in (("default", False, False), ("landmarks_known", True, False),
+                                 ("strict_relations", False, True),
+                                 ("landmarks_known+strict_relations", True, True))}
+
+
+def readings_notes(summary: dict[str, Any]) -> list[str]:
+    """The readings in words: which assumption gives Fig. 6.6's near-linear curve and its
+    flat 5% +- 1 baseline."""
+    out = []
+    for name, r in summary["readings"].items():
+        wo = r["without_qsr"]
+        out.append(
+            f"Reading '{name}' (set model, {len(r['known'])} steps): with QSR final "
+            f"{r['with_qsr'][-1]:.3f}, R^2 of a line {r['with_qsr_r2_line']:.3f}, of a parabola "
+            f"{r['with_qsr_r2_parabola']:.3f}; without QSR from {wo[0]:.3f} to {wo[-1]:.3f} "
+            f"(max {max(wo):.3f}).")
+    return out
 
 
 def _r(value: float) -> float:
@@ -572,7 +646,8 @@ def notes_for(summary: dict[str, Any], layout: Layout, commands: Sequence[Comman
 def write_outputs(summary: dict[str, Any], out: Path, name: str = "grounding") -> list[Path]:
     """Write NAME.csv (per run and step), NAME.png (Fig. 6.6: commands grounded against
     instances known, mean +- std, with and without QSR, with the model's expectation
-    dashed) and summary.json (the summary without ``rows``)."""
+    dashed), NAME_readings.png (the readings of the assumptions side by side) and
+    summary.json (the summary without ``rows``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -611,6 +686,34 @@ def write_outputs(summary: dict[str, Any], out: Path, name: str = "grounding") -
     fig.tight_layout()
     fig.savefig(png_path)
     plt.close(fig)
+    paths = [csv_path, png_path]
+    if summary.get("readings"):
+        paths.append(_plot_readings(summary, out / f"{name}_readings.png", n))
     doc = {k: v for k, v in summary.items() if k != "rows"}
     json_path.write_text(json.dumps(doc, indent=2) + "\n", encoding="utf-8")
-    return [csv_path, png_path, json_path]
+    return [*paths, json_path]
+
+
+def _plot_readings(summary: dict[str, Any], path: Path, n: int) -> Path:
+    """NAME_readings.png: the readings of the assumptions side by side (set model)."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9.6, 4.0), dpi=110, sharey=True)
+    styles = {"default": "-", "landmarks_known": "--", "strict_relations": ":",
+              "landmarks_known+strict_relations": "-."}
+    for ax, key, title in ((axes[0], "with_qsr", "with QSR"),
+                           (axes[1], "without_qsr", "without QSR")):
+        for name, r in summary["readings"].items():
+            line = f", R^2 line {r[f'{key}_r2_line']:.3f}" if key == "with_qsr" else ""
+            ax.plot(r["known"], np.array(r[key]) * n, ls=styles.get(name, "-"), marker=".",
+                    label=f"{name}{line}")
+        ax.set_title(f"{title}: readings of the assumptions (set model)", fontsize=9)
+        ax.set_xlabel("instances known (not counting those given from the start)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    axes[0].set_ylabel(f"commands correctly grounded (of {n})")
+    axes[0].set_ylim(0, n)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

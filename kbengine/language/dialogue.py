@@ -47,6 +47,13 @@ def filter_by_answer(candidates: list[str], answer: str, kb: Any,
         hits = [c for c in candidates if phrase_of(c) and phrase_of(c)[-1] == tail]
         if len(hits) == 1 and len(tail) <= 2:
             return hits, [f"{hits[0]}: named '{answer}'"], []
+    if len(words) > 1 and words[0] == "not":  # "not the red one": a correction
+        rest = " ".join(words[1:])
+        matching, _, _ = filter_by_answer(candidates, rest, kb, geometry, lexicon=lexicon,
+                                          use_qsr=use_qsr, speaker=speaker, robot=robot)
+        kept = [c for c in candidates if c not in matching]
+        return kept, [f"{c}: {'kept' if c in kept else 'dropped, it is ' + rest}"
+                      for c in candidates], []
     expr = parse_answer(answer, lexicon)
     if expr is None:
         return [], [f"could not read the answer '{answer}'"], []

@@ -116,6 +116,9 @@ def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> Lea
             name, roles = AS_ROBOT_FRAME[name]
             elements = {roles.get(k, k): v for k, v in elements.items()}
         frames.append(Frame(name, lu, elements))
+    # a statement needs what is where ("the mug is ..." without a place teaches nothing)
+    frames = [f for f in frames if f.frame != "Being_located"
+              or {"Theme", "Location"} <= set(f.elements)]
     resolve_anaphora(frames)
     result = ParseResult(str(utterance), ParseStatus.NOT_UNDERSTOOD, tokens=list(words))
     if not frames:

@@ -153,6 +153,8 @@ class RefExpr:
     implicit: str | None = None
     preposition: str | None = None
     unknown: str | None = None
+    #: properties the referent must not have ("the mug that is not red")
+    excluded: dict[str, str] = field(default_factory=dict)
 
     @property
     def definite(self) -> bool:
@@ -181,6 +183,8 @@ class RefExpr:
             value = getattr(self, key)
             if value is not None:
                 out[key] = value
+        if self.excluded:
+            out["excluded"] = dict(self.excluded)
         if self.antecedent is not None:
             out["antecedent"] = {"frame": self.antecedent[0], "element": self.antecedent[1]}
         if self.owner is not None:
@@ -310,6 +314,13 @@ def _correct(words: list[str], vocab: set[str], by_len: dict[int, list[str]],
     return out
 
 
+def _verb_base(word: str, keywords: frozenset[str]) -> str | None:
+    from kbengine.language import wordnet
+
+    base = wordnet.lemma(word, "v") if word.isalpha() and len(word) > 4 else None
+    return base if base in keywords and base != word else None
+
+
 def _tag(entry: LexEntry) -> str:
     if entry.kind == "class":
         return f"{entry.number}.{entry.target}"
@@ -370,6 +381,8 @@ def tokenize(utterance: str, lexicon: Lexicon, *, correct: bool = True
             toks.append(_Tok(w, w))
         elif w.isdigit():
             toks.append(_Tok(w, f"num.{w}"))
+        elif (base := _verb_base(w, keywords)) is not None:
+            toks.append(_Tok(w, base))  # "fetching" -> fetch (WordNet morphology)
         elif (related := lexicon.related_class(w)) is not None:
             toks.append(_Tok(w, f"{related.number}.{related.target}"))  # WordNet
         else:
@@ -578,6 +591,10 @@ class _Builder:
                 self.head(expr, c)
             elif c.data == "postmod_region":
                 expr.relations.append(self.region(_first_tree(c)))
+            elif c.data == "postmod_not_adj":
+                tok = next(x for x in c.children if isinstance(x, Token) and x.type == "ADJ")
+                _, key, value = str(tok).split(".", 2)
+                expr.excluded[key] = value
             elif c.data == "postmod_adj":
                 tok = next(x for x in c.children if isinstance(x, Token) and x.type == "ADJ")
                 _, key, value = str(tok).split(".", 2)
@@ -869,7 +886,7 @@ def parse_answer(text: str, lexicon: Lexicon) -> RefExpr | None:
 def copy_expr(expr: RefExpr) -> RefExpr:
     """A deep copy of a referring expression."""
     return dataclasses.replace(
-        expr, properties=dict(expr.properties),
+        expr, properties=dict(expr.properties), excluded=dict(expr.excluded),
         relations=[Relation(r.relation, [copy_expr(g) for g in r.grounds], r.observer)
                    for r in expr.relations],
         owner=copy_expr(expr.owner) if expr.owner else None)

@@ -14,6 +14,7 @@ frame model (thesis 6.2.1; issue 14).
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 
 from kbengine.language.lexicon import Lexicon
@@ -21,12 +22,63 @@ from kbengine.language.parser import ParseResult, ParseStatus, normalise
 from kbengine.language.queries import query_of
 from kbengine.language.repair import repair_words
 
-__all__ = ["understand"]
+__all__ = ["coordinated_nps", "drop_negated_clauses", "understand"]
+
+_NEGATED = re.compile(r"^\s*(?:please\s+)?(?:do\s+not|don'?t|never|no)\b", re.IGNORECASE)
+
+
+def drop_negated_clauses(utterance: str) -> str:
+    """"Don't bring the book, bring the phone" -> "bring the phone": a clause that says
+    what not to do is dropped when another clause says what to do.
+
+    >>> drop_negated_clauses("don't bring the book, bring the phone")
+    'bring the phone'
+    """
+    parts = [p for p in re.split(r"[,;]|\bbut\b|\binstead\b", str(utterance)) if p.strip()]
+    kept = [p for p in parts if not _NEGATED.match(p)]
+    if len(parts) < 2 or not kept or len(kept) == len(parts):
+        return str(utterance)
+    return ", ".join(p.strip() for p in kept)
+
+
+#: Characters of typed text that are no spoken words.
+_SYMBOLS = re.compile(r"[^\w\s,.;:!?'\"-]|[:;]\S|\S[:;]\S")
+
+_DETERMINERS = frozenset({"the", "a", "an", "my", "your", "some", "this", "that", "these",
+                          "those", "his", "her", "our", "their"})
+
+
+def coordinated_nps(words: list[str]) -> list[str] | None:
+    """"bring me the cereals and the milk" -> "bring me the cereals and bring me the milk":
+    a noun phrase after "and" gets the verb (and the words up to its first determiner) of
+    the clause before; None when there is no such coordination.
+
+    >>> " ".join(coordinated_nps("bring me the cereals and the milk".split()))
+    'bring me the cereals and bring me the milk'
+    """
+    out: list[str] = []
+    start = 0
+    changed = False
+    for i, w in enumerate(words):
+        if w == "and" and i + 1 < len(words) and words[i + 1] in _DETERMINERS:
+            clause = words[start:i]
+            first = next((k for k, x in enumerate(clause) if x in _DETERMINERS), None)
+            if first:  # the clause has a verb before its noun phrase
+                out.extend(clause + ["and"] + clause[:first])
+                start = i + 1
+                changed = True
+                continue
+        if w == "and":
+            out.extend(words[start:i + 1])
+            start = i + 1
+    out.extend(words[start:])
+    return out if changed else None
 
 
 def understand(utterance: str, lexicon: Lexicon,
                grammar: Callable[[str, Lexicon], ParseResult]) -> ParseResult:
     """The parse of ``utterance``: a question, the grammar's reading, or the model's."""
+    utterance = drop_negated_clauses(utterance)
     words = repair_words(normalise(utterance), lexicon.kind_of)
     query = query_of(words, lexicon) if words else None
     if query is not None:
@@ -35,6 +87,14 @@ def understand(utterance: str, lexicon: Lexicon,
     result = grammar(utterance, lexicon)
     if result.status != ParseStatus.NOT_UNDERSTOOD or not words:
         return result
+    spread = coordinated_nps(words)
+    if spread is not None:
+        again = grammar(" ".join(spread), lexicon)
+        if again.status != ParseStatus.NOT_UNDERSTOOD:
+            again.utterance = str(utterance)
+            return again
+    if _SYMBOLS.search(str(utterance)):
+        return result  # "halt. :kb bring": symbols no one says; the grammar's message stands
     learned = _model_reading(" ".join(words), lexicon)
     if learned is None:
         return result
@@ -59,6 +119,8 @@ def _model_reading(text: str, lexicon: Lexicon) -> ParseResult | None:
         if not any(model.evokes(pf.name, v) for v in verbs):
             return None  # no verb of that frame evokes it: a guess
     for frame in lp.result.frames:
+        if not frame.elements:
+            return None  # "bring" alone: bring what?
         for expr in frame.elements.values():
             if expr.unknown is not None:
                 return None

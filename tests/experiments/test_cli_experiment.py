@@ -19,7 +19,7 @@ def test_json_prints_one_document_and_writes_the_three_files(tmp_path, capsys):
     assert doc["parameters"]["instances"] == 12 and doc["parameters"]["runs"] == 2
     assert doc["seed"] == 3 and "rows" not in doc
     assert sorted(p.name for p in out.iterdir()) == ["grounding.csv", "grounding.png",
-                                                     "summary.json"]
+                                                     "grounding_readings.png", "summary.json"]
     on_disk = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert on_disk["curve"] == doc["curve"]
     assert "seed 3" in captured.err  # the seed is printed
@@ -28,11 +28,12 @@ def test_json_prints_one_document_and_writes_the_three_files(tmp_path, capsys):
 def test_every_parameter_is_an_option(tmp_path, capsys):
     args = ["experiment", "grounding", "--instances", "8", "--left-out", "1", "--commands",
             "4", "--ambiguity", "0.5", "--runs", "1", "--seed", "9", "--mode", "parser",
-            "--out", str(tmp_path), "--json"]
+            "--strict-relations", "--out", str(tmp_path), "--json"]
     assert main(args) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["parameters"] == {"instances": 8, "left_out": 1, "commands": 4,
-                                 "ambiguity": 0.5, "runs": 1, "seed": 9, "mode": "parser"}
+                                 "ambiguity": 0.5, "runs": 1, "seed": 9, "mode": "parser",
+                                 "landmarks_known": False, "strict_relations": True}
     assert doc["commands"]["ambiguous"] == 2
     assert doc["curve"][-1]["known"] == 7
 

@@ -59,7 +59,8 @@ def test_summary_has_the_cli_spec_fields_and_records_every_parameter(small):
     assert small["final"]["with_qsr"]["mean"] == small["curve"][-1]["with_qsr_mean"]
     assert small["final"]["without_qsr"]["std"] == small["curve"][-1]["without_qsr_std"]
     assert small["parameters"] == {"instances": 12, "left_out": 2, "commands": 10,
-                                   "ambiguity": 0.95, "runs": 2, "seed": 3, "mode": "oracle"}
+                                   "ambiguity": 0.95, "runs": 2, "seed": 3, "mode": "oracle",
+                                   "landmarks_known": False, "strict_relations": False}
     assert small["seed"] == 3
     assert small["groundings"] == 2 * SMALL.runs * steps * SMALL.commands
     assert small["elapsed_s"] > 0
@@ -151,14 +152,17 @@ def test_the_caches_change_the_time_only():
 
 def test_write_outputs_writes_csv_png_and_summary(small, tmp_path):
     paths = write_outputs(small, tmp_path / "out")
-    assert [p.name for p in paths] == ["grounding.csv", "grounding.png", "summary.json"]
+    assert [p.name for p in paths] == ["grounding.csv", "grounding.png",
+                                       "grounding_readings.png", "summary.json"]
     with paths[0].open(newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == SMALL.runs * (SMALL.instances - SMALL.left_out + 1)
     assert {r["run"] for r in rows} == {"0", "1"}
     with Image.open(paths[1]) as png:
         assert png.format == "PNG" and png.size[0] > 300
-    doc = json.loads(paths[2].read_text(encoding="utf-8"))
+    with Image.open(paths[2]) as png:
+        assert png.format == "PNG" and png.size[0] > 300
+    doc = json.loads(paths[3].read_text(encoding="utf-8"))
     assert "rows" not in doc
     assert doc["curve"] == small["curve"] and doc["final"] == small["final"]
     assert doc["parameters"]["seed"] == 3 and "elapsed_s" in doc and "notes" in doc

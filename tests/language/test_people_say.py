@@ -122,3 +122,124 @@ def test_the_robot_answers_a_question_as_a_step_with_status_answered() -> None:
     outcome = world.robot.hear("where is the phone?", speaker="daniele")
     assert outcome.status == "answered"
     assert "side table 1" in outcome.reply.lower() and not outcome.plan
+
+
+# ---------------------------------------------------------------- negation
+def test_a_property_the_referent_must_not_have_excludes_candidates(home: World) -> None:
+    r = home.ground("bring me the mug that is not red", learn=False)
+    assert r.status.value == "grounded" and r.roles["Theme"] == "mug_1"
+    assert any("mug_2: dropped, it is red" in line for line in r.explanations["Theme"])
+
+
+def test_a_negated_clause_is_dropped_for_the_one_that_says_what_to_do(home: World) -> None:
+    r = home.ground("don't bring the book, bring the phone", learn=False)
+    assert r.status.value == "grounded" and r.roles["Theme"] == "phone_1"
+
+
+def test_not_the_red_one_as_an_answer_drops_the_red_candidate(home: World) -> None:
+    from kbengine.language.dialogue import resolve_answer
+
+    r = home.ground("bring me the mug", learn=False)
+    assert r.status.value == "ambiguous"
+    a = resolve_answer(r, "not the red one", home.kb, home.geometry, lexicon=home.lexicon,
+                       learn=False)
+    assert a.status.value == "grounded" and a.roles["Theme"] == "mug_1"
+
+
+# ---------------------------------------------------------------- sizes from geometry
+def _two_tables() -> tuple[object, dict[str, object]]:
+    import qsr
+    from kbengine.kb import KnowledgeBase
+    from kbengine.kb.terms import Change
+
+    kb = KnowledgeBase()
+    result = kb.apply([Change.tell("is_a", "table", "object"),
+                       Change.tell("instance_of", "table_1", "table"),
+                       Change.tell("instance_of", "table_2", "table"),
+                       Change.tell("instance_of", "robot", "robot")])
+    assert result.committed
+    geometry = {"table_1": qsr.box_region("table_1", 1.0, 1.0, 2.0, 1.0),
+                "table_2": qsr.box_region("table_2", 5.0, 1.0, 0.6, 0.6)}
+    return kb, geometry
+
+
+@pytest.mark.parametrize(("utterance", "entity"), [("go to the small table", "table_2"),
+                                                     ("go to the big table", "table_1")])
+def test_size_words_follow_the_geometry_and_learn_nothing_it_contradicts(
+        utterance: str, entity: str) -> None:
+    from kbengine.language.grounding import ground
+
+    kb, geometry = _two_tables()
+    lex = Lexicon.from_kb(kb)
+    r = ground(parse(utterance, lex), kb, geometry, speaker=None, learn=False)
+    assert r.status.value == "grounded" and r.roles["Goal"] == entity
+    value = utterance.split()[3]
+    assert ("size", entity, value) in r.learned
+    other = "table_1" if entity == "table_2" else "table_2"
+    assert ("size", other, value) not in r.learned
+
+
+# ---------------------------------------------------------------- indirect requests, coordination
+@pytest.mark.parametrize(("utterance", "theme"), [
+    ("I need the hammer", "hammer_1"),
+    ("I'd like the book", "book_1"),
+    ("can I have the red mug?", "mug_2"),
+    ("would you mind fetching the book for me?", "book_1"),
+])
+def test_indirect_requests_are_bringing_to_the_speaker(home: World, utterance: str,
+                                                      theme: str) -> None:
+    r = home.ground(utterance, learn=False)
+    assert r.status.value == "grounded"
+    assert r.parse.frames[0].frame == "Bringing"
+    assert r.roles["Theme"] == theme and r.roles["Beneficiary"] == "daniele"
+
+
+def test_coordinated_noun_phrases_are_one_errand_each(home: World) -> None:
+    r = home.ground("bring me the book and the phone", learn=False)
+    assert r.status.value == "grounded"
+    assert [f.roles["Theme"] for f in r.frames] == ["book_1", "phone_1"]
+
+
+# ---------------------------------------------------------------- viewpoints
+def _platforms(heading_b: float) -> tuple[object, dict[str, object]]:
+    """A, B, C in a row along x; the speaker and the robot south of B, looking north at it."""
+    import qsr
+    from kbengine.kb import KnowledgeBase
+    from kbengine.kb.terms import Change
+
+    kb = KnowledgeBase()
+    facts = [Change.tell("is_a", "platform", "object"), Change.tell("instance_of", "dan", "person"),
+             Change.tell("instance_of", "robot", "robot")]
+    facts += [Change.tell("instance_of", f"platform_{x}", "platform") for x in "abc"]
+    assert kb.apply(facts).committed
+    geometry = {
+        "platform_a": qsr.box_region("platform_a", 0.0, 0.0, 0.6, 0.6, heading=90),
+        "platform_b": qsr.box_region("platform_b", 2.0, 0.0, 0.6, 0.6, heading=heading_b),
+        "platform_c": qsr.box_region("platform_c", 4.0, 0.0, 0.6, 0.6, heading=90),
+        "dan": qsr.box_region("dan", 2.0, -5.0, 0.4, 0.4, heading=90),
+        "robot": qsr.box_region("robot", 2.5, -5.0, 0.5, 0.5, heading=90),
+    }
+    return kb, geometry
+
+
+def test_left_of_holds_when_the_speaker_and_the_robot_see_it_so_and_the_landmark_too() -> None:
+    from kbengine.language.grounding import ground
+
+    kb, geometry = _platforms(heading_b=90.0)  # B faces north, as the speaker: A on both lefts
+    r = ground(parse("go to the platform left of platform B", Lexicon.from_kb(kb)), kb,
+               geometry, speaker="dan", learn=False)
+    assert r.status.value == "grounded" and r.roles["Goal"] == "platform_a"
+    assert any("the same" in n for n in r.explanations["Goal"])
+
+
+def test_viewpoints_that_disagree_give_a_question_naming_both() -> None:
+    from kbengine.language.grounding import ground
+
+    kb, geometry = _platforms(heading_b=-90.0)  # B faces the speaker: its own left is C's side
+    r = ground(parse("go to the platform left of platform B", Lexicon.from_kb(kb)), kb,
+               geometry, speaker="dan", learn=False)
+    assert r.status.value == "ambiguous"
+    assert set(r.candidates["Goal"]) == {"platform_a", "platform_c"}
+    notes = " ".join(r.explanations["Goal"])
+    assert "the viewpoints disagree" in notes and "the speaker" in notes
+    assert r.question

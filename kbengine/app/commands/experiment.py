@@ -31,7 +31,9 @@ def cmd_experiment(args: argparse.Namespace) -> int:
 
     params = GroundingParameters(instances=args.instances, left_out=args.left_out,
                                  commands=args.commands, ambiguity=args.ambiguity,
-                                 runs=args.runs, seed=args.seed, mode=args.mode)
+                                 runs=args.runs, seed=args.seed, mode=args.mode,
+                                 landmarks_known=args.landmarks_known,
+                                 strict_relations=args.strict_relations)
     try:
         params.validate()
     except ValueError as exc:
@@ -85,4 +87,9 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=("oracle", "parser"), default="oracle",
                    help="oracle: perfect predicates; parser: generated sentences through "
                         "the real parser")
+    p.add_argument("--landmarks-known", action="store_true",
+                   help="the landmarks (architecture) are in the map from the start")
+    p.add_argument("--strict-relations", action="store_true",
+                   help="without QSR, a command whose relation cannot be checked counts "
+                        "as not grounded")
     p.set_defaults(func=cmd_experiment)

@@ -76,6 +76,10 @@ _DEICTIC = ("this", "that", "there")
 
 
 # =========================================================================== resolution
+#: Relations whose meaning depends on the viewpoint (intrinsic, speaker's, robot's).
+_VIEW_RELATIONS = frozenset({"left_of", "right_of", "in_front_of", "behind"})
+
+
 @dataclass
 class Candidates:
     names: list[str]
@@ -197,6 +201,8 @@ class Grounder:
         cands = Candidates(names, notes)
         for key, value in expr.properties.items():
             self._filter_property(cands, key, value)
+        for key, value in expr.excluded.items():
+            self._exclude_property(cands, key, value)
         if expr.owner is not None:
             self._filter_owner(cands, expr.owner)
         for rel in relations:
@@ -301,9 +307,40 @@ class Grounder:
                           status="unknown")
         return Candidates([], fail=f"I don't know what '{word}' refers to", status="unknown")
 
+    def _exclude_property(self, cands: Candidates, key: str, value: str) -> None:
+        """"the mug that is not red": drop the candidates known to be red."""
+        matching = self.view.with_property(key, value)
+        for n in cands.names:
+            cands.notes.append(f"{n}: dropped, it is {value}" if n in matching
+                               else f"{n}: kept, not known to be {value}")
+        cands.names = [n for n in cands.names if n not in matching]
+
+    def _size_from_geometry(self, cands: Candidates, value: str) -> bool:
+        """"the small table" among tables of unknown size: the smallest footprint (the
+        largest for "big"), never a size the geometry contradicts; False without geometry."""
+        order = {"small": 1, "little": 1, "tiny": 1, "short": 1, "big": -1, "large": -1,
+                 "huge": -1, "tall": -1}.get(value)
+        areas = {n: float(self.geometry[n].geometry.area) for n in cands.names
+                 if n in self.geometry and hasattr(self.geometry[n], "geometry")}
+        if order is None or len(areas) < 2 or len(areas) != len(cands.names):
+            return False
+        ranked = sorted(areas, key=lambda n: (order * areas[n], n))
+        first, second = ranked[0], ranked[1]
+        if abs(areas[first] - areas[second]) <= 0.1 * max(areas[first], areas[second]):
+            return False  # as big as each other: the geometry does not tell
+        word = "smallest" if order > 0 else "largest"
+        for n in cands.names:
+            cands.notes.append(f"{n}: kept, the {word} ({areas[n]:.2f} m2)" if n == first
+                               else f"{n}: dropped, {areas[n]:.2f} m2 is not the {word}")
+        cands.names = [first]
+        cands.maybe.setdefault(first, []).append(("size", first, value))
+        return True
+
     def _filter_property(self, cands: Candidates, key: str, value: str) -> None:
         matching = self.view.with_property(key, value)
         known = [n for n in cands.names if n in matching]
+        if not known and key == "size" and self._size_from_geometry(cands, value):
+            return
         if known:
             for n in cands.names:
                 if n not in matching:
@@ -425,6 +462,54 @@ class Grounder:
 
     def _filter_spatial(self, cands: Candidates, rel: Relation, ground_lists: list[list[str]],
                         gtext: str) -> None:
+        """A spatial relation; "left of", "right of", "in front of", "behind" without a
+        stated viewpoint are checked from the landmark's own front, the speaker's and the
+        robot's: where the viewpoints agree that is the answer, where they disagree every
+        candidate one of them keeps stays (so the robot asks), each note naming the
+        viewpoints it holds from."""
+        views: list[tuple[str, str | None]] = [("the landmark's front", None)]
+        if rel.relation in _VIEW_RELATIONS and not rel.observer and self.use_qsr:
+            if self.speaker and self.speaker in self.geometry:
+                views.append(("the speaker", "speaker"))
+            if self.robot in self.geometry:
+                views.append(("the robot", "robot"))
+        if len(views) == 1:
+            self._filter_spatial_from(cands, rel, ground_lists, gtext)
+            return
+        passes: list[tuple[str, Candidates]] = []
+        for label, observer in views:
+            c = Candidates(list(cands.names), [], {k: list(v) for k, v in cands.maybe.items()})
+            self._filter_spatial_from(c, Relation(rel.relation, rel.grounds, observer),
+                                      ground_lists, gtext)
+            passes.append((label, c))
+        kept = [c for _, c in passes if c.names]
+        if not kept or all(c.names == kept[0].names for c in kept):
+            base = kept[0] if kept else passes[0][1]
+            cands.notes.extend(base.notes)
+            agree = [label for label, c in passes if c.names == base.names]
+            if kept and len(agree) > 1:
+                cands.notes.append(f"seen from {', '.join(agree)}: the same")
+            cands.names = list(base.names)
+            return
+        names: list[str] = []
+        for label, c in passes:
+            for n in c.names:
+                if n not in names:
+                    names.append(n)
+        for n in names:
+            seen = [label for label, c in passes if n in c.names]
+            cands.notes.append(f"{n}: kept, {rel.relation.replace('_', ' ')} {gtext} seen from "
+                               f"{', '.join(seen)} (the viewpoints disagree)")
+        grounds = {g for gl in ground_lists for g in gl}
+        for n in cands.names:
+            if n not in names:
+                cands.notes.append(f"{n}: dropped, it is the ground itself" if n in grounds
+                                   else f"{n}: dropped, not {rel.relation.replace('_', ' ')} "
+                                        f"{gtext} from any viewpoint")
+        cands.names = names
+
+    def _filter_spatial_from(self, cands: Candidates, rel: Relation,
+                             ground_lists: list[list[str]], gtext: str) -> None:
         import qsr
 
         relation = rel.relation
