@@ -74,6 +74,7 @@ def main() -> None:
         examples = examples[: args.limit]
     total, per_frame = Tally(), collections.defaultdict(Tally)
     parse_ms: list[float] = []
+    model_ms: list[float] = []
     load_s = []
     done = 0
     for k in range(args.folds):
@@ -88,6 +89,10 @@ def main() -> None:
             t = time.perf_counter()
             lp = parse_with_model(ex.sentence, smap.lexicon, model)
             parse_ms.append((time.perf_counter() - t) * 1000)
+            vocab = smap.lexicon.vocabulary()
+            t = time.perf_counter()
+            model.predict(lp.words, [w in vocab for w in lp.words])
+            model_ms.append((time.perf_counter() - t) * 1000)
             score(ex, lp, smap, total, per_frame, show=args.show)
             done += 1
             _progress(done, len(examples), f"fold {k + 1}/{args.folds}")
@@ -99,8 +104,11 @@ def main() -> None:
     _row("ALL", total)
     p50 = statistics.median(parse_ms)
     p99 = sorted(parse_ms)[int(0.99 * (len(parse_ms) - 1))]
-    print(f"model load {max(load_s) * 1000:.0f} ms (max over folds); parse p50 {p50:.1f} ms, "
-          f"p99 {p99:.1f} ms (targets: load <= 300 ms, p50 <= 5 ms)")
+    m50 = statistics.median(model_ms)
+    m99 = sorted(model_ms)[int(0.99 * (len(model_ms) - 1))]
+    print(f"model load {max(load_s) * 1000:.0f} ms (max over folds; target <= 300 ms); frames "
+          f"and roles by the model p50 {m50:.2f} ms, p99 {m99:.2f} ms; with the elements read "
+          f"by the grammar p50 {p50:.1f} ms, p99 {p99:.1f} ms (target p50 <= 5 ms)")
     _, _, f1 = total.f1()
     acc = total.frames_right / max(total.commands, 1)
     gacc = total.grounded_right / max(total.grounded_gold, 1)

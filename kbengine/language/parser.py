@@ -581,7 +581,8 @@ class _Builder:
             elif c.data == "premod_superl":
                 word = _words(c)
                 expr.superlative = {"left": "leftmost", "right": "rightmost",
-                                    "closest": "nearest", "furthest": "farthest"}.get(word, word)
+                                    "closest": "nearest", "furthest": "farthest",
+                                    "largest": "biggest", "tiniest": "smallest"}.get(word, word)
             elif c.data == "premod_ordinal":
                 word = _words(c)
                 expr.ordinal = {"first": 1, "second": 2, "third": 3, "last": -1}[word]

@@ -243,3 +243,33 @@ def test_viewpoints_that_disagree_give_a_question_naming_both() -> None:
     notes = " ".join(r.explanations["Goal"])
     assert "the viewpoints disagree" in notes and "the speaker" in notes
     assert r.question
+
+
+# ---------------------------------------------------------------- superlatives, graded between
+@pytest.mark.parametrize(("utterance", "entity"), [("go to the biggest table", "table_1"),
+                                                     ("go to the smallest table", "table_2")])
+def test_biggest_and_smallest_come_from_the_footprints(utterance: str, entity: str) -> None:
+    from kbengine.language.grounding import ground
+
+    kb, geometry = _two_tables()
+    r = ground(parse(utterance, Lexicon.from_kb(kb)), kb, geometry, speaker=None, learn=False)
+    assert r.status.value == "grounded" and r.roles["Goal"] == entity
+
+
+def test_between_is_graded_when_nothing_is_strictly_between() -> None:
+    from kbengine.language.grounding import ground
+
+    kb, geometry = _platforms(heading_b=90.0)
+    import qsr
+
+    # a box a little off the line from A to C, another far away: the first is meant
+    from kbengine.kb.terms import Change
+
+    assert kb.apply([Change.tell("is_a", "box", "object"), Change.tell("instance_of", "box_1", "box"),
+                     Change.tell("instance_of", "box_2", "box")]).committed
+    geometry["box_1"] = qsr.box_region("box_1", 1.0, 0.9, 0.3, 0.3)
+    geometry["box_2"] = qsr.box_region("box_2", 9.0, 6.0, 0.3, 0.3)
+    r = ground(parse("go to the box between platform A and platform C", Lexicon.from_kb(kb)),
+               kb, geometry, speaker="dan", learn=False)
+    assert r.status.value == "grounded" and r.roles["Goal"] == "box_1"
+    assert any("nearest to being between" in n for n in r.explanations["Goal"])

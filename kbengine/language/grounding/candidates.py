@@ -77,6 +77,9 @@ _DEICTIC = ("this", "that", "there")
 
 
 # =========================================================================== resolution
+#: How much nearer to "between" (m of margin) the best candidate must be than the next
+#: one to be taken when none is strictly between.
+GRADED_GAP = 0.3
 #: Relations whose meaning depends on the viewpoint (intrinsic, speaker's, robot's).
 _VIEW_RELATIONS = frozenset({"left_of", "right_of", "in_front_of", "behind"})
 
@@ -558,6 +561,7 @@ class Grounder:
         names = [n for n in cands.names if n not in ground_names]
         with_geo = [n for n in names if n in self.geometry]
         margins: dict[str, tuple[float, str]] = {}
+        graded: dict[str, float] = {}
         if len(with_geo) > INDEX_THRESHOLD:
             key = tuple(with_geo)
             index = self._index_cache.get(key)
@@ -587,12 +591,23 @@ class Grounder:
                         continue
                     if res.holds and (best is None or res.margin > best[0]):
                         best = (res.margin, res.explanation)
-                    elif not res.holds and not miss:
-                        miss = res.explanation
+                    elif not res.holds:
+                        miss = miss or res.explanation
+                        if relation == "between" and not res.explanation.endswith(
+                                tuple(f"inside {g.name}" for g in grounds)):
+                            graded[n] = max(graded.get(n, -1e9), float(res.margin))
                 if best is not None:
                     margins[n] = best
                 else:
                     misses[n] = miss
+        if relation == "between" and not margins and graded:
+            # "between" is graded: nothing strictly between, the clearly nearest to it
+            order = sorted(graded, key=lambda n: (-graded[n], n))
+            if len(order) == 1 or graded[order[0]] - graded[order[1]] >= GRADED_GAP:
+                n = order[0]
+                margins[n] = (graded[n], f"{n} is the nearest to being between {gtext} "
+                                         f"(margin {graded[n]:.2f} m)")
+                misses.pop(n, None)
         kept = sorted(margins, key=lambda n: (-margins[n][0], n))
         for n in kept:
             cands.notes.append(f"{n}: kept, {margins[n][1]}")
@@ -620,6 +635,14 @@ class Grounder:
 
         regions = [self.geometry[n] for n in cands.names if n in self.geometry]
         if len(regions) < 2:
+            return
+        if name in ("biggest", "smallest"):  # sizes from the footprints
+            by_area = sorted(regions, key=lambda r: (float(r.geometry.area), r.name),
+                             reverse=name == "biggest")
+            best = by_area[0].name
+            cands.notes.append(f"{best}: kept, the {name} one "
+                               f"({float(by_area[0].geometry.area):.2f} m2)")
+            cands.names = [best]
             return
         observer = self.geometry.get(self.robot)
         try:
