@@ -19,7 +19,7 @@ Six assumptions, as in the thesis:
    ``oracle``), or the generated sentences go through the real parser with the lexicon
    built from the KB at that step (mode ``parser``);
 5. the qualitative spatial reasoner of Fig. 6.4 (:mod:`qsr`), switched on and off
-   (``use_qsr`` of :func:`kbengine.language.grounding.ground.ground`);
+   (``use_qsr`` of :func:`kbengine.language.grounding.ground`);
 6. a command counts as a success when it is GROUNDED to its *intended* referent (a
    unique but wrong referent is a failure).
 
