@@ -146,16 +146,26 @@ def score(ex, lp, smap, total: Tally, per_frame: dict[str, Tally], *,  # noqa: A
             t.tp += both
             t.fp += pred[key] - both
             t.fn += gold[key] - both
-    # grounding: ground the frames even when the robot could not carry them out
+    # grounding: ground the frames even when the robot could not carry them out; each
+    # grounded frame is matched to the model's frame it came from (lp.origin), so a HuRIC
+    # frame the robot does as one of its own (Arriving as Motion) is scored as itself
     result = lp.result
+    got_roles: dict[tuple[int, str], str | None] = {}
+    g = None
     if result.frames:
         result.status = ParseStatus.PARSED
         g = ground(result, smap.kb, smap.geometry, speaker=smap.speaker, robot=smap.robot,
                    learn=False)
-        grounded = [(f.frame, dict(f.roles)) for f in g.frames] or \
-            [(result.frames[0].frame, dict(g.roles))]
-    else:
-        grounded = []
+        for j, (index, roles) in enumerate(lp.origin):
+            frame_name = result.frames[j].frame
+            for huric_role, role in roles.items():
+                key = role if j == 0 else f"{frame_name}.{role}"
+                entity = g.roles.get(key)
+                if entity is None and key in g.regions:
+                    entity = g.regions[key][1]  # "on the bed": the region's ground
+                if entity is None and j < len(g.frames):
+                    entity = g.frames[j].roles.get(role)
+                got_roles[(index, huric_role)] = entity
     for f in ex.frames:
         for el in f.elements:
             atom = ex.groundings.get(el.head)
@@ -164,15 +174,15 @@ def score(ex, lp, smap, total: Tally, per_frame: dict[str, Tally], *,  # noqa: A
             atom = entity_name(atom)
             if atom not in smap.geometry:
                 continue  # grounded to no entity of the map (HuRIC grounds some pronouns so)
-            got = next((roles.get(el.role) for name, roles in grounded
-                        if name == f.name and roles.get(el.role) == atom), None)
-            if show and got != atom:
-                print(f"  {ex.sentence!r}: {f.name}.{el.role} = {atom}, got "
-                      f"{[(n, r.get(el.role)) for n, r in grounded]} [{g.status.value}: "
-                      f"{g.message}]" if result.frames else "no frames")
+            got = [got_roles.get((i, el.role)) for i, pf in enumerate(lp.predicted)
+                   if pf.name == f.name]
+            right = atom in got
+            if show and not right:
+                print(f"  {ex.sentence!r}: {f.name}.{el.role} = {atom}, got {got} "
+                      f"[{g.status.value if g else 'no frames'}: {g.message if g else ''}]")
             for t in (total, per_frame[f.name]):
                 t.grounded_gold += 1
-                t.grounded_right += got == atom
+                t.grounded_right += right
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ naming the word -- never a guess).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 from kbengine.language.anaphora import resolve_anaphora
@@ -21,6 +22,7 @@ from kbengine.language.parser import (
     ParseResult,
     ParseStatus,
     RefExpr,
+    Relation,
     parse,
 )
 
@@ -50,6 +52,8 @@ class LearnedParse:
     result: ParseResult
     predicted: list[PredictedFrame] = field(default_factory=list)
     words: list[str] = field(default_factory=list)
+    #: per frame of ``result``: (index in ``predicted``, HuRIC role -> Sandy's role)
+    origin: list[tuple[int, dict[str, str]]] = field(default_factory=list)
 
 
 def element_expr(role: str, words: list[str], head: str, lexicon: Lexicon) -> RefExpr:
@@ -72,6 +76,10 @@ def element_expr(role: str, words: list[str], head: str, lexicon: Lexicon) -> Re
             expr = r.frames[0].elements.get(key)
             if expr is not None:
                 expr.text = text
+                if role in ("Location", "Place") and expr.preposition and not expr.is_region:
+                    # "is on the table": the place is the region on the table
+                    ground = dataclasses.replace(expr, preposition=None)
+                    return RefExpr(text=text, relations=[Relation(expr.preposition, [ground])])
                 return expr
     if any(w.isdigit() for w in words):
         return RefExpr(text=text, unknown=text)  # "box 7": a name nobody knows
@@ -101,7 +109,8 @@ def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> Lea
     vocab = lexicon.vocabulary()
     predicted = model.predict(words, [w in vocab for w in words])
     frames: list[Frame] = []
-    for pf in predicted:
+    origin: list[tuple[int, dict[str, str]]] = []
+    for index, pf in enumerate(predicted):
         lu = " ".join(words[i] for i in pf.lexical_unit)
         elements: dict[str, RefExpr] = {}
         for el in pf.elements:
@@ -110,20 +119,21 @@ def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> Lea
             expr = element_expr(el.role, [words[i] for i in el.span], words[el.head], lexicon)
             elements[el.role] = expr
         name = pf.name
+        roles: dict[str, str] = {}
         if name == "Releasing" and "Goal" in elements:
             name = "Placing"  # "drop the vase in the box": put it there
         elif name in AS_ROBOT_FRAME:
             name, roles = AS_ROBOT_FRAME[name]
             elements = {roles.get(k, k): v for k, v in elements.items()}
+        if name == "Being_located" and not {"Theme", "Location"} <= set(elements):
+            continue  # a statement needs what is where: "the mug is ..." teaches nothing
         frames.append(Frame(name, lu, elements))
-    # a statement needs what is where ("the mug is ..." without a place teaches nothing)
-    frames = [f for f in frames if f.frame != "Being_located"
-              or {"Theme", "Location"} <= set(f.elements)]
+        origin.append((index, {el.role: roles.get(el.role, el.role) for el in pf.elements}))
     resolve_anaphora(frames)
     result = ParseResult(str(utterance), ParseStatus.NOT_UNDERSTOOD, tokens=list(words))
     if not frames:
         result.message = "I could not understand that"
-        return LearnedParse(result, predicted, words)
+        return LearnedParse(result, predicted, words, origin)
     result.frames = frames
     result.readings = [frames]
     bad = next((f for f in frames if f.frame in MODEL_UNSUPPORTED), None)
@@ -132,4 +142,4 @@ def parse_with_model(utterance: str, lexicon: Lexicon, model: FrameModel) -> Lea
         result.message = f"'{bad.lexical_unit}' ({bad.frame}) is not something I can do"
     else:
         result.status = ParseStatus.PARSED
-    return LearnedParse(result, predicted, words)
+    return LearnedParse(result, predicted, words, origin)

@@ -251,7 +251,7 @@ class Lexicon:
         if lemma in classes:
             return LexEntry("class", classes[lemma], number)
         near = set(wordnet.synonyms(lemma, senses=1)) | set(wordnet.hypernym_words(
-            lemma, senses=1, depth=2))
+            lemma, senses=1, depth=3))
         found = {classes[w] for w in near if w in classes}
         if not found:
             found = {c for w, c in classes.items()

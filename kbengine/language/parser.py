@@ -241,6 +241,8 @@ class ParseResult:
             out["unknown_words"] = list(self.unknown_words)
         if self.corrections:
             out["corrections"] = [list(c) for c in self.corrections]
+        if self.query is not None:
+            out["question"] = {"kind": self.query.kind, "text": self.query.text}
         return out
 
 

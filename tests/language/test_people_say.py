@@ -273,3 +273,14 @@ def test_between_is_graded_when_nothing_is_strictly_between() -> None:
                kb, geometry, speaker="dan", learn=False)
     assert r.status.value == "grounded" and r.roles["Goal"] == "box_1"
     assert any("nearest to being between" in n for n in r.explanations["Goal"])
+
+
+def test_sandy_ground_says_the_answer_and_sandy_parse_names_the_question(capsys) -> None:
+    from kbengine.app.cli import main
+    from tests.examples.commands import SCENARIOS
+
+    assert main(["ground", str(SCENARIOS["home"]), "what is on the side table?"]) == 0
+    out = capsys.readouterr().out
+    assert "(answered)" in out and "phone 1" in out
+    assert main(["parse", "how many mugs are there?", "--json"]) == 0
+    assert '"kind": "count"' in capsys.readouterr().out

@@ -86,6 +86,8 @@ def _print_parse(result: Any) -> None:
         print(f"  {result.message}")
     for c in result.corrections:
         print(f"  heard '{c[0]}' as '{c[1]}'")
+    if result.query is not None:
+        print(f"  a question ({result.query.kind}), answered from the map by `sandy ground`")
     for i, reading in enumerate(result.readings):
         if len(result.readings) > 1:
             print(f"  reading {i + 1}:")
