@@ -1,0 +1,282 @@
+"""DAgger system identification (thesis 8.1.1, Fig. 8.1) with and without DAD (8.2).
+
+The loop, one trial: start from a data set of exploration trajectories; then, per
+iteration,
+
+1. learn a model ``T_hat`` from the aggregated data -- plain one-step learning ("DAgger
+   only") or Algorithm 9 ("DAgger + DAD", :mod:`sim2d.dynamics.dad`);
+2. synthesise a policy on ``T_hat``: iLQR about a swing-up trajectory from zero controls
+   (cartpole) or steady-state LQR at hover (quadrotor), :mod:`sim2d.dynamics.control`;
+3. run the policy on the true system (its cumulative cost, Eq. 8.4, is the iteration's
+   figure) and add those trajectories, plus fresh exploration trajectories (random,
+   expert, or none), to the data set;
+4. keep the best policy seen.
+
+Both methods of a comparison see the same true-system budget, the same start states and
+the same noise (common random numbers, seeded per trial, iteration and roll-out).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .control import (
+    LinearFeedbackPolicy,
+    QuadraticCost,
+    TrackingPolicy,
+    ilqr,
+    lqr_steady_state,
+)
+from .dad import data_as_demonstrator, stack_data
+from .errors import DynamicsOptionError, DynamicsStateError
+from .models import DeltaModel, fit_model, multistep_rms
+from .systems import CartPole, PlanarQuadrotor, System, Trajectory
+
+__all__ = [
+    "EXPLORATIONS",
+    "Task",
+    "task_for",
+    "expert_policy",
+    "RandomPolicy",
+    "NoisyPolicy",
+    "DaggerConfig",
+    "DaggerResult",
+    "dagger",
+    "synthesize",
+]
+
+Policy = Callable[[int, np.ndarray], np.ndarray]
+
+#: Exploration policies of DAgger by name.
+EXPLORATIONS = {
+    "random": "random controls (held for a few steps)",
+    "expert": "LQR on the true dynamics at the goal, with small control perturbations",
+    "none": "no exploration after the initial data set (which comes from the expert "
+            "on the quadrotor, from random controls on the cartpole)",
+}
+
+
+@dataclass(frozen=True)
+class Task:
+    """A control problem on a system: cost (Eq. 8.4), horizon, controller kind."""
+
+    system: str
+    horizon: int
+    cost: QuadraticCost
+    controller: str  # "ilqr" (cartpole swing-up) or "lqr" (quadrotor hover)
+    start: np.ndarray | None = None  # the nominal start of iLQR
+
+    def success(self, tr: Trajectory) -> bool:
+        """Did the trajectory do the task: pole up (cartpole) / near hover (quadrotor)?"""
+        s = tr.states[-1]
+        if not np.all(np.isfinite(s)):
+            return False
+        if self.system == "cartpole":
+            up = abs(math.remainder(float(s[2]), 2 * math.pi))
+            return up < 0.5
+        return bool(np.hypot(s[0], s[1]) < 1.0 and abs(s[2]) < 0.5)
+
+
+def task_for(system: System) -> Task:
+    """The thesis's task on ``system``: swing-up (cartpole) or hover (quadrotor)."""
+    if isinstance(system, CartPole):
+        q = np.diag([0.5, 0.05, 5.0, 0.05])
+        return Task("cartpole", 80, QuadraticCost(q, np.diag([0.1]), system.goal_state(),
+                                                   system.goal_control(),
+                                                   terminal=np.diag([20.0, 20.0, 200.0, 20.0])),
+                    "ilqr", start=np.array([0.0, 0.0, math.pi, 0.0]))
+    if isinstance(system, PlanarQuadrotor):
+        q = np.diag([1.0, 1.0, 1.0, 0.1, 0.1, 0.1])
+        return Task("quadrotor", 100, QuadraticCost(q, np.diag([0.1, 0.1]), system.goal_state(),
+                                                     system.goal_control()), "lqr")
+    raise DynamicsOptionError(f"no task for system {system.name!r}")
+
+
+def expert_policy(system: System, task: Task) -> LinearFeedbackPolicy:
+    """The expert: steady-state LQR on the *true* dynamics linearised at the goal."""
+    a, b = system.linearize(system.goal_state(), system.goal_control())
+    k, _ = lqr_steady_state(a, b, task.cost.q, task.cost.r)
+    return LinearFeedbackPolicy(k, system.goal_state(), system.goal_control())
+
+
+@dataclass
+class RandomPolicy:
+    """Random exploration: a fresh random control every ``hold`` steps."""
+
+    system: System
+    rng: np.random.Generator
+    hold: int = 4
+    _u: np.ndarray | None = None
+
+    def __call__(self, t: int, s: np.ndarray) -> np.ndarray:
+        if self._u is None or t % self.hold == 0:
+            self._u = self.system.random_control(self.rng)
+        return self._u
+
+
+@dataclass
+class NoisyPolicy:
+    """A policy plus Gaussian control perturbations (exciting the data, so that the
+    controls are not a linear function of the states)."""
+
+    policy: Policy
+    rng: np.random.Generator
+    sigma: float
+
+    def __call__(self, t: int, s: np.ndarray) -> np.ndarray:
+        u = self.policy(t, s)
+        return u + self.rng.normal(0.0, self.sigma, size=np.shape(u))
+
+
+@dataclass(frozen=True)
+class DaggerConfig:
+    """Parameters of one DAgger run (thesis 8.1.1, 8.3).
+
+    ``initial_rollouts`` exploration trajectories start the data set; each iteration adds
+    ``policy_rollouts`` trajectories of the current policy and ``exploration_rollouts`` of
+    the exploration policy. ``dad`` switches Algorithm 9 on (``dad_iterations`` models,
+    roll-out pieces of ``dad_piece`` steps, footnote 1).
+    """
+
+    iterations: int = 10
+    learner: str = "ridge"
+    exploration: str = "random"
+    dad: bool = False
+    initial_rollouts: int = 4
+    policy_rollouts: int = 2
+    exploration_rollouts: int = 2
+    dad_iterations: int = 5
+    dad_piece: int | None = None
+    alpha: float = 1e-3
+    components: int = 200
+    gamma: float = 0.05
+
+    def validate(self) -> None:
+        """Raise :class:`DynamicsOptionError` for an option out of range."""
+        if self.iterations < 1:
+            raise DynamicsOptionError(f"iterations must be >= 1, got {self.iterations}")
+        if self.exploration not in EXPLORATIONS:
+            raise DynamicsOptionError(
+                f"unknown exploration {self.exploration!r} (one of {', '.join(EXPLORATIONS)})")
+        if self.initial_rollouts < 1 or self.policy_rollouts < 1:
+            raise DynamicsOptionError("at least one initial and one policy roll-out")
+
+
+@dataclass
+class DaggerResult:
+    """Per-iteration figures of one DAgger run.
+
+    ``costs[n]`` is the mean cumulative cost (Eq. 8.4) of iteration n's policy on the true
+    system, ``rms[n]`` the multi-step RMS error of its model on the held-out trajectories,
+    ``success[n]`` the fraction of its roll-outs that did the task; ``best`` the iteration
+    of the best (lowest-cost) policy.
+    """
+
+    costs: list[float] = field(default_factory=list)
+    rms: list[float] = field(default_factory=list)
+    success: list[float] = field(default_factory=list)
+    best: int = 0
+    models: list[DeltaModel] = field(default_factory=list)
+
+    @property
+    def best_cost(self) -> float:
+        """The cost of the policy DAgger returns."""
+        return self.costs[self.best]
+
+
+def synthesize(task: Task, system: System, model: DeltaModel) -> Policy:
+    """A policy for ``task`` computed on the learned ``model`` (thesis 8.3.1).
+
+    A controller that cannot be computed (an unstabilisable linearisation, a model whose
+    roll-out diverges) is a policy too: the goal control, held open loop.
+    """
+    fallback = LinearFeedbackPolicy(np.zeros((system.control_dim, system.state_dim)),
+                                    system.goal_state(), system.goal_control())
+    if task.controller == "ilqr":
+        try:
+            res = ilqr(model.next_state, model.jacobian, task.cost, task.start,
+                       np.zeros((task.horizon, system.control_dim)), iterations=30,
+                       tolerance=1e-3)
+        except DynamicsStateError:
+            return fallback
+        return TrackingPolicy.from_ilqr(res)
+    s_ref = system.goal_state()
+    u_ref = system.goal_control()
+    for _ in range(5):  # the model's hover control: Delta(s*, u*) = 0 (Gauss-Newton)
+        _, b = model.jacobian(s_ref, u_ref)
+        delta = model.predict(s_ref[None], u_ref[None])[0]
+        u_ref = u_ref - np.linalg.lstsq(b, delta, rcond=None)[0]
+    a, b = model.jacobian(s_ref, u_ref)
+    try:
+        k, _ = lqr_steady_state(a, b, task.cost.q, task.cost.r)
+    except (np.linalg.LinAlgError, ValueError):
+        return fallback
+    if not np.all(np.isfinite(k)) or not np.all(np.isfinite(u_ref)):
+        return fallback
+    return LinearFeedbackPolicy(k, s_ref, u_ref)
+
+
+def _explorer(kind: str, system: System, task: Task, expert: Policy | None,
+              rng: np.random.Generator) -> Policy:
+    if kind == "expert" or (kind == "none" and expert is not None):
+        assert expert is not None
+        return NoisyPolicy(expert, rng, 0.5)
+    return RandomPolicy(system, rng)
+
+
+def _learn(config: DaggerConfig, system: System, trajectories: list[Trajectory],
+           seed: int) -> DeltaModel:
+    def learn(x: np.ndarray, y: np.ndarray) -> DeltaModel:
+        return fit_model(x, y, learner=config.learner, state_dim=system.state_dim,
+                         angles=system.angles, alpha=config.alpha, components=config.components,
+                         gamma=config.gamma, seed=seed)
+
+    if config.dad:
+        return data_as_demonstrator(trajectories, learn, iterations=config.dad_iterations,
+                                    piece_length=config.dad_piece).model
+    return learn(*stack_data(trajectories))
+
+
+def dagger(system: System, task: Task, config: DaggerConfig, *, seed: int,
+           heldout: list[Trajectory], scale: np.ndarray,
+           progress: Callable[[], None] | None = None) -> DaggerResult:
+    """One DAgger system-identification run (thesis 8.1.1) on the true ``system``."""
+    config.validate()
+    expert = expert_policy(system, task) if isinstance(system, PlanarQuadrotor) else None
+    ss = np.random.SeedSequence(seed)
+    init_seed, *iter_seeds = ss.spawn(config.iterations + 1)
+    rng = np.random.default_rng(init_seed)
+    data: list[Trajectory] = []
+    init_kind = "expert" if config.exploration in ("expert", "none") and expert else "random"
+    for _ in range(config.initial_rollouts):
+        explorer = _explorer(init_kind, system, task, expert, rng)
+        data.append(system.run(explorer, task.horizon, seed=int(rng.integers(2**31))))
+    result = DaggerResult()
+    for n in range(config.iterations):
+        it_rng = np.random.default_rng(iter_seeds[n])
+        model = _learn(config, system, data, seed=int(it_rng.integers(2**31)))
+        result.models.append(model)
+        result.rms.append(multistep_rms(model, heldout, scale))
+        policy = synthesize(task, system, model)
+        costs, wins = [], []
+        for _ in range(config.policy_rollouts):
+            start_seed = int(it_rng.integers(2**31))
+            tr = system.run(policy, task.horizon, seed=start_seed)
+            costs.append(task.cost.trajectory(tr.states, tr.controls))
+            wins.append(task.success(tr))
+            data.append(tr)
+        result.costs.append(float(np.mean(costs)))
+        result.success.append(float(np.mean(wins)))
+        if config.exploration != "none":
+            for _ in range(config.exploration_rollouts):
+                explorer = _explorer(config.exploration, system, task, expert, it_rng)
+                data.append(system.run(explorer, task.horizon,
+                                       seed=int(it_rng.integers(2**31))))
+        if progress is not None:
+            progress()
+    result.best = int(np.argmin(result.costs))
+    return result

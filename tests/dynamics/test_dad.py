@@ -1,0 +1,98 @@
+"""Data as Demonstrator for control (Algorithm 9): its fixed point on linear systems, its
+correction pairs, trajectory pieces (footnote 1), and what it is for."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim2d.dynamics import (
+    DynamicsOptionError,
+    Trajectory,
+    dad_corrections,
+    data_as_demonstrator,
+    fit_model,
+    make_system,
+    multistep_rms,
+    stack_data,
+)
+from sim2d.dynamics.dagger import NoisyPolicy, expert_policy, task_for
+
+A = np.array([[0.99, 0.1], [-0.1, 0.98]])
+B = np.array([[0.0], [0.1]])
+
+
+def _linear_trajectories(rng, count, steps, noise):
+    out = []
+    for _ in range(count):
+        s = [rng.normal(size=2)]
+        u = rng.normal(size=(steps, 1))
+        for t in range(steps):
+            s.append(A @ s[-1] + B @ u[t] + rng.normal(0.0, noise, size=2))
+        out.append(Trajectory(np.array(s), u))
+    return out
+
+
+def _ridge(x, y):
+    return fit_model(x, y, learner="ridge", state_dim=2, alpha=1e-9)
+
+
+def test_on_a_noise_free_linear_system_the_true_model_is_the_fixed_point():
+    trs = _linear_trajectories(np.random.default_rng(0), 6, 40, 0.0)
+    res = data_as_demonstrator(trs, _ridge, iterations=4)
+    for model in res.models:  # every iteration returns the truth again
+        a, b = model.jacobian(np.zeros(2), np.zeros(1))
+        assert np.allclose(a, A, atol=1e-6) and np.allclose(b, B, atol=1e-6)
+    assert max(res.errors) < 1e-5
+    # the corrections of the exact model are the true transitions themselves
+    x, y = dad_corrections(res.models[0], trs)
+    assert np.allclose(x[:, :2] + y, x[:, :2] @ A.T + x[:, 2:] @ B.T, atol=1e-6)
+
+
+def test_with_process_noise_dad_stays_at_the_true_linear_model():
+    # The roll-out error (accumulated noise) is independent of the rolled-out state and
+    # the controls, so regressing the corrections on [s_hat, u] gives (A, B) again.
+    trs = _linear_trajectories(np.random.default_rng(1), 60, 50, 0.02)
+    res = data_as_demonstrator(trs, _ridge, iterations=4, piece_length=25)
+    for model in res.models:
+        a, b = model.jacobian(np.zeros(2), np.zeros(1))
+        assert np.allclose(a, A, atol=0.02) and np.allclose(b, B, atol=0.02)
+
+
+def test_corrections_point_the_rolled_out_state_at_the_true_next_state():
+    # A model that predicts no change: s_hat_t = s_0 for all t, so the pairs are
+    # ([s_0, u_t], s_{t+1} - s_0) for t = 1 .. T-1.
+    zero = fit_model(np.ones((4, 3)), np.zeros((4, 2)), learner="ridge", state_dim=2)
+    states = np.arange(10.0).reshape(5, 2)
+    controls = np.array([[1.0], [2.0], [3.0], [4.0]])
+    x, y = dad_corrections(zero, [Trajectory(states, controls)])
+    assert np.allclose(x, np.column_stack([np.tile(states[0], (3, 1)), controls[1:]]))
+    assert np.allclose(y, states[2:] - states[0])
+
+
+def test_pieces_restart_from_true_states_and_set_the_data_size():
+    trs = _linear_trajectories(np.random.default_rng(2), 2, 40, 0.01)
+    res = data_as_demonstrator(trs, _ridge, iterations=3, piece_length=10)
+    # 80 one-step rows, then per iteration 8 pieces x 9 corrections each
+    assert res.rows == [80, 80 + 72, 80 + 144]
+    assert res.errors[res.best] == min(res.errors)
+    with pytest.raises(DynamicsOptionError):
+        data_as_demonstrator(trs, _ridge, iterations=0)
+
+
+def test_dad_improves_the_multi_step_error_of_a_linear_model_of_the_quadrotor():
+    q = make_system("quadrotor")
+    task = task_for(q)
+    rng = np.random.default_rng(1)
+    expert = expert_policy(q, task)
+    data = [q.run(NoisyPolicy(expert, rng, 0.5), task.horizon, seed=i) for i in range(6)]
+    held = [q.run(NoisyPolicy(expert, rng, 0.5), task.horizon, seed=100 + i) for i in range(4)]
+    scale = np.vstack([h.states for h in held]).std(axis=0)
+
+    def learn(x, y):
+        return fit_model(x, y, learner="ridge", state_dim=6, angles=q.angles)
+
+    plain = learn(*stack_data(data))
+    res = data_as_demonstrator(data, learn, iterations=5, piece_length=20)
+    assert res.best > 0
+    assert multistep_rms(res.model, held, scale) < 0.5 * multistep_rms(plain, held, scale)
