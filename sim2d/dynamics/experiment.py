@@ -89,6 +89,8 @@ class DynamicsOptions:
         if self.system not in SYSTEMS:
             raise DynamicsOptionError(
                 f"--system: unknown system {self.system!r} (one of {', '.join(SYSTEMS)})")
+        if self.seed < 0:
+            raise DynamicsOptionError(f"--seed must be >= 0, got {self.seed}")
         if self.iterations < 1:
             raise DynamicsOptionError(f"--iterations must be >= 1, got {self.iterations}")
         if self.trials < 1:

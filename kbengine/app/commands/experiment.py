@@ -6,11 +6,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 #: Experiments by name, with a one-line description.
 EXPERIMENTS = {
     "grounding": "the grounding-rate thought experiment of thesis 6.3.1 (Fig. 6.6)",
+    "dynamics": "DAgger + DAD against DAgger only on a cartpole or quadrotor (thesis 8.3)",
 }
 
 
@@ -23,6 +25,10 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     """Run the experiment ``args.name``, write its files, print its summary."""
     if args.name not in EXPERIMENTS:
         return _fail(f"unknown experiment {args.name!r} (one of {', '.join(EXPERIMENTS)})")
+    if args.name == "dynamics":
+        from kbengine.app.commands import dynamics
+
+        return dynamics.run(args, _fail)
     from kbengine.experiments.grounding import (
         GroundingParameters,
         run_grounding_experiment,
@@ -32,34 +38,56 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     params = GroundingParameters(instances=args.instances, left_out=args.left_out,
                                  commands=args.commands, ambiguity=args.ambiguity,
                                  runs=args.runs, seed=args.seed, mode=args.mode)
-    try:
-        params.validate()
-    except ValueError as exc:
-        return _fail(str(exc))
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        return _fail(f"--out {out} exists and is not a folder")
+    if (problem := usage_problem(params, out)) is not None:
+        return _fail(problem)
     print(f"grounding experiment ({params.mode} mode), seed {params.seed}", file=sys.stderr)
     try:
         summary = run_grounding_experiment(params,
                                            progress=lambda line: print(line, file=sys.stderr))
     except ValueError as exc:  # the layout cannot supply the commands asked for
         return _fail(str(exc))
+
+    def lines(doc: dict) -> list[str]:
+        final = doc["final"]
+        return [f"seed {doc['seed']}, {params.runs} runs, {doc['commands']['total']} commands "
+                f"({doc['commands']['ambiguous']} ambiguous), "
+                f"known = 0..{doc['curve'][-1]['known']}",
+                f"final: with QSR {final['with_qsr']['mean']:.3f} ± "
+                f"{final['with_qsr']['std']:.3f}, without QSR "
+                f"{final['without_qsr']['mean']:.3f} ± {final['without_qsr']['std']:.3f}; "
+                f"{doc['groundings']} groundings in {doc['elapsed_s']:.1f} s"]
+
+    return finish(summary, out, write_outputs, args.json, _fail, lines)
+
+
+def usage_problem(params, out: Path) -> str | None:
+    """The usage error in an experiment's parameters (their ``validate()``) or its
+    ``--out`` folder, or None."""
     try:
-        paths = write_outputs(summary, out)
+        params.validate()
+    except ValueError as exc:
+        return str(exc)
+    if out.exists() and not out.is_dir():
+        return f"--out {out} exists and is not a folder"
+    return None
+
+
+def finish(summary: dict, out: Path, write: Callable[[dict, Path], list[Path]], as_json: bool,
+           fail: Callable[[str], int], lines: Callable[[dict], list[str]]) -> int:
+    """Write an experiment's files, then print its summary: the JSON document (without the
+    CSV ``rows``) with ``--json``, else ``lines(doc)``, the notes and the files written."""
+    try:
+        paths = write(summary, out)
     except OSError as exc:
-        return _fail(f"cannot write to {out}: {exc.strerror or exc}")
+        return fail(f"cannot write to {out}: {exc.strerror or exc}")
     doc = {k: v for k, v in summary.items() if k != "rows"}
-    if args.json:
+    if as_json:
         print(json.dumps(doc, indent=2))
         return 0
-    final = doc["final"]
-    print(f"seed {doc['seed']}, {params.runs} runs, {doc['commands']['total']} commands "
-          f"({doc['commands']['ambiguous']} ambiguous), known = 0..{doc['curve'][-1]['known']}")
-    print(f"final: with QSR {final['with_qsr']['mean']:.3f} ± {final['with_qsr']['std']:.3f}, "
-          f"without QSR {final['without_qsr']['mean']:.3f} ± {final['without_qsr']['std']:.3f}; "
-          f"{doc['groundings']} groundings in {doc['elapsed_s']:.1f} s")
-    for note in doc["notes"]:
+    for line in lines(doc):
+        print(line)
+    for note in doc.get("notes", []):
         print(f"note: {note}")
     for path in paths:
         print(f"wrote {path}")
@@ -85,4 +113,7 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=("oracle", "parser"), default="oracle",
                    help="oracle: perfect predicates; parser: generated sentences through "
                         "the real parser")
+    from kbengine.app.commands import dynamics
+
+    dynamics.add_arguments(p)
     p.set_defaults(func=cmd_experiment)
