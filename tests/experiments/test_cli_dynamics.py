@@ -33,7 +33,7 @@ def test_text_output_names_the_ratios_and_the_files(tmp_path, capsys):
     assert "summary.json" in out and "helicopter" in out
 
 
-@pytest.mark.parametrize("bad", [["--iterations", "0"], ["--trials", "0"],
+@pytest.mark.parametrize("bad", [["--iterations", "0"], ["--iterations", "ten"], ["--trials", "0"],
                                  ["--control-noise", "-1"], ["--seed", "-3"]])
 def test_bad_values_give_one_message_and_exit_2(bad, tmp_path, capsys):
     assert main(["experiment", "dynamics", *SMALL, *bad, "--out", str(tmp_path)]) == 2

@@ -15,31 +15,48 @@ from kbengine.app.commands.experiment import finish, usage_problem
 __all__ = ["add_arguments", "run"]
 
 
+def _add_once(group: argparse._ArgumentGroup, flag: str, **kw) -> None:
+    """Declare ``flag`` unless another experiment already did (``--iterations`` and
+    ``--trials`` are shared with the chapter 7 experiments; :func:`run` reads either)."""
+    try:
+        group.add_argument(flag, **kw)
+    except argparse.ArgumentError:
+        pass
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of the ``dynamics`` experiment (spec/cli.md "Experiments")."""
     g = p.add_argument_group("dynamics (thesis 8.3)")
     # literal choices: importing sim2d.dynamics (scikit-learn) only when the experiment runs
     g.add_argument("--system", choices=("cartpole", "quadrotor"), default="cartpole",
-                   help="cartpole (swing-up) or quadrotor (hover; stands in for the "
-                        "thesis's helicopter)")
-    g.add_argument("--iterations", type=int, default=10, help="DAgger iterations (default 10)")
-    g.add_argument("--trials", type=int, default=5, help="trials per method (default 5)")
+                   help="dynamics: cartpole (swing-up) or quadrotor (hover; stands in for "
+                        "the thesis's helicopter)")
+    _add_once(g, "--iterations", default=None, help="dynamics: DAgger iterations (default 10)")
+    _add_once(g, "--trials", type=int, default=None,
+              help="dynamics: trials per method (default 5)")
     g.add_argument("--control-noise", type=float, default=None, metavar="F",
-                   help="std of the control noise (N); cartpole: the noisy condition "
-                        "(default 1, 0 drops it); quadrotor: all conditions (default 0)")
+                   help="dynamics: std of the control noise (N); cartpole: the noisy "
+                        "condition (default 1, 0 drops it); quadrotor: all conditions "
+                        "(default 0)")
     g.add_argument("--learner", choices=("ridge", "rff"), default=None,
-                   help="only this learner (default: the system's conditions)")
+                   help="dynamics: only this learner (default: the system's conditions)")
     g.add_argument("--exploration", choices=("random", "expert", "none"), default=None,
-                   help="only this exploration policy (default: the system's conditions)")
+                   help="dynamics: only this exploration policy (default: the system's "
+                        "conditions)")
 
 
 def run(args: argparse.Namespace, fail: Callable[[str], int]) -> int:
     """Run the experiment from parsed ``args``; ``fail(message)`` reports a usage error."""
     from sim2d.dynamics.experiment import DynamicsOptions, run_dynamics_experiment, write_outputs
 
-    options = DynamicsOptions(system=args.system, seed=args.seed, iterations=args.iterations,
-                              trials=args.trials, control_noise=args.control_noise,
-                              learner=args.learner, exploration=args.exploration)
+    try:
+        iterations = 10 if args.iterations is None else int(args.iterations)
+    except ValueError:
+        return fail(f"--iterations must be an integer, got {args.iterations!r}")
+    options = DynamicsOptions(system=args.system, seed=args.seed, iterations=iterations,
+                              trials=5 if args.trials is None else args.trials,
+                              control_noise=args.control_noise, learner=args.learner,
+                              exploration=args.exploration)
     out = Path(args.out)
     if (problem := usage_problem(options, out)) is not None:
         return fail(problem)
