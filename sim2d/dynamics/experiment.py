@@ -279,8 +279,10 @@ def plot_summary(summary: dict[str, Any], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     conds = summary["conditions"]
-    fig, axes = plt.subplots(2, len(conds), figsize=(4.2 * len(conds), 6.4), squeeze=False)
+    fig, axes = plt.subplots(2, len(conds), figsize=(max(4.2 * len(conds), 7.0), 6.4),
+                             squeeze=False)
     colours = {"dagger_only": "tab:red", "dagger_dad": "tab:blue"}
+    styles = {"dagger_only": ("-", "o"), "dagger_dad": ("--", "s")}  # visible when equal
     for j, cond in enumerate(conds):
         it = np.array(cond["series"]["iteration"])
         for method, label in METHODS.items():
@@ -290,7 +292,8 @@ def plot_summary(summary: dict[str, Any], path: Path) -> None:
                 mean = np.array(s[f"{key}_mean"])
                 std = np.array(s[f"{key}_std"])
                 ax = axes[i, j]
-                ax.plot(it, mean, marker="o", ms=3, color=colours[method], label=label)
+                ax.plot(it, mean, linestyle=styles[method][0], marker=styles[method][1],
+                        ms=3, color=colours[method], label=label)
                 ax.fill_between(it, np.maximum(mean - std, mean * 0.05), mean + std,
                                 color=colours[method], alpha=0.15)
                 ax.set_yscale("log")
