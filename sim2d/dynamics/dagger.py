@@ -7,8 +7,8 @@ iteration,
    only") or Algorithm 9 ("DAgger + DAD", :mod:`sim2d.dynamics.dad`);
 2. synthesise a policy on ``T_hat``: iLQR about a swing-up trajectory from zero controls
    (cartpole) or steady-state LQR at hover (quadrotor), :mod:`sim2d.dynamics.control`;
-3. run the policy on the true system (its cumulative cost, Eq. 8.4, is the iteration's
-   figure) and add those trajectories, plus fresh exploration trajectories (random,
+3. run the policy on the true system from the trial's evaluation start states (the same
+   at every iteration; its mean cumulative cost, Eq. 8.4, is the iteration's figure) and add those trajectories, plus fresh exploration trajectories (random,
    expert, or none), to the data set;
 4. keep the best policy seen.
 
@@ -250,6 +250,9 @@ def dagger(system: System, task: Task, config: DaggerConfig, *, seed: int,
     ss = np.random.SeedSequence(seed)
     init_seed, *iter_seeds = ss.spawn(config.iterations + 1)
     rng = np.random.default_rng(init_seed)
+    # every iteration's policy (of either method) runs from the same start states, so that
+    # the cost per iteration is comparable along the curve
+    starts = [system.sample_start(rng) for _ in range(config.policy_rollouts)]
     data: list[Trajectory] = []
     init_kind = "expert" if config.exploration in ("expert", "none") and expert else "random"
     for _ in range(config.initial_rollouts):
@@ -263,9 +266,9 @@ def dagger(system: System, task: Task, config: DaggerConfig, *, seed: int,
         result.rms.append(multistep_rms(model, heldout, scale))
         policy = synthesize(task, system, model)
         costs, wins = [], []
-        for _ in range(config.policy_rollouts):
-            start_seed = int(it_rng.integers(2**31))
-            tr = system.run(policy, task.horizon, seed=start_seed)
+        for start in starts:
+            tr = system.run(policy, task.horizon, seed=int(it_rng.integers(2**31)),
+                            state=start)
             costs.append(task.cost.trajectory(tr.states, tr.controls))
             wins.append(task.success(tr))
             data.append(tr)
