@@ -82,6 +82,9 @@ class Understanding(RobotBase):
             return self.hear(text, speaker=self.scenario.first_person)
         pending, self.pending = self.pending, None
         self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
+        if dialogue.is_cancel(text):  # "no", "never mind": the question ends politely
+            self.narrate("Sandy: all right, it will not do it.")
+            return CommandOutcome("done", "All right, I will not do it.")
         self._refresh_dynamic_geometry()
         result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
                                          lexicon=self.lexicon, use_qsr=self.use_qsr)
@@ -123,6 +126,9 @@ class Understanding(RobotBase):
         if is_statement is None:
             is_statement = bool(frames) and all(
                 getattr(f, "frame", getattr(f, "name", "")) == "Being_located" for f in frames)
+        if is_statement and status == "unknown" and not result.learned and getattr(result, "message", None):
+            self.narrate(f"Sandy: {result.message}")  # "this is a radio" with nothing pointed at
+            return CommandOutcome("not_understood", result.message)
         if is_statement or (status == "unknown" and result.learned and not roles):
             reply = "I see. " + ("I learned: " + ", ".join(fmt_fact(f) for f in result.learned)
                                  if result.learned else "I knew that already.")

@@ -24,9 +24,10 @@ from kbengine.language.grounding.readings import ground
 from kbengine.language.grounding.result import GroundingResult, GroundingStatus
 from kbengine.language.grounding.view import KBView
 from kbengine.language.lexicon import Lexicon, phrase_of
-from kbengine.language.parser import RefExpr, normalise, parse_answer
+from kbengine.language.parser import ParseStatus, RefExpr, normalise, parse, parse_answer
 
-__all__ = ["resolve_answer", "filter_by_answer"]
+__all__ = ["resolve_answer", "filter_by_answer", "classify_reply", "is_cancel", "is_no",
+           "CANCEL_PHRASES", "NO_PHRASES"]
 
 _NEGATIVE = ("no", "none", "neither", "nevermind", "never mind", "cancel", "forget it")
 
@@ -132,3 +133,54 @@ def resolve_answer(result: GroundingResult, answer_text: str, kb: Any,
     if learn and new.status == GroundingStatus.GROUNDED and (new.learned or new.retracted):
         commit_learned(kb, new)
     return new
+
+
+#: What drops a pending question instead of answering it (besides a new command, Ctrl-C).
+CANCEL_PHRASES = ("never mind", "nevermind", "cancel", "forget it", "forget about it", "stop",
+                  "stop it", "leave it", "abort")
+#: A plain refusal: the question ends politely.
+NO_PHRASES = ("no", "nope", "no thanks", "no thank you", "none", "neither", "none of them",
+              "neither of them")
+
+
+def _words(text: str) -> str:
+    return " ".join(re.sub(r"[^a-z' ]", " ", text.lower()).split())
+
+
+def is_no(text: str) -> bool:
+    """Whether the reply is a plain "no" ("no", "none of them", "neither")."""
+    return _words(text) in NO_PHRASES
+
+
+def is_cancel(text: str) -> bool:
+    """Whether the reply drops the question: "never mind", "cancel", "stop", "no" ..."""
+    return _words(text) in CANCEL_PHRASES or is_no(text)
+
+
+def classify_reply(result: GroundingResult, text: str, kb: Any,
+                   geometry: Mapping[str, Any] | None = None, *,
+                   lexicon: Lexicon | None = None, use_qsr: bool = True) -> str:
+    """What a line typed while ``result``'s question is pending is: ``"cancel"`` (drop the
+    question), ``"answer"`` (it reads as an answer to *this* question) or ``"command"``
+    (a new command or statement: the question is dropped and the line is understood anew).
+
+    An answer is what narrows the pending candidates -- a description ("the red one"), a
+    name or its last word ("platform A", "A"), an ordinal, a relation ("the one by the
+    door"). A line that picks none of them but parses as a command of its own ("go to
+    platform B", "follow me") is a new command; anything else stays an answer, so the robot
+    can say that none of them fits and ask again.
+    """
+    if is_cancel(text):
+        return "cancel"
+    if result.status != GroundingStatus.AMBIGUOUS or not result.pending_role:
+        return "command"
+    lexicon = lexicon or Lexicon.from_kb(kb)
+    candidates = list(result.candidates.get(result.pending_role, []))
+    kept, _, _ = filter_by_answer(candidates, text, kb, geometry, lexicon=lexicon, use_qsr=use_qsr,
+                                  speaker=result.speaker, robot=result.robot)
+    if kept:
+        return "answer"
+    parsed = parse(text, lexicon)
+    if parsed.status == ParseStatus.UNSUPPORTED or (parsed.status == ParseStatus.PARSED and parsed.frames):
+        return "command"
+    return "answer"

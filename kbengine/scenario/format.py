@@ -28,6 +28,7 @@ __all__ = [
     "STEP_STATUSES",
     "Scenario",
     "Step",
+    "check_change",
     "load_scenario",
     "loads_scenario",
 ]
@@ -422,3 +423,11 @@ def load_scenario(path: str | Path) -> Scenario:
         raise ScenarioError([f"{path}:1: (file): cannot read the file: {exc} (a readable UTF-8 TOML file)"]) from None
     scenario = loads_scenario(text, str(path))
     return Scenario(scenario.name, scenario.seed, scenario.world, scenario.knowledge, scenario.steps, path)
+
+
+def check_change(value: Any, names: set[str], people: set[str]) -> list[str]:
+    """The problems of one ``change`` (a step's table, or ``:change`` in the console), each
+    as ``FIELD: WHAT (EXPECTED)``; empty when it is valid for a world with these names."""
+    checker = _Checker("", _Locator(""))
+    _check_change(checker, value, ("change",), names, people)
+    return [p.split(": ", 1)[1] if p.startswith(":") else p for p in checker.problems]

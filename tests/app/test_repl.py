@@ -124,7 +124,7 @@ def test_through_a_pseudo_terminal_with_persistence(tmp_path: Path) -> None:
         if line.startswith(("go", "bring")):
             continue  # commands that run plans are tested below
         child.sendline(line)
-        child.expect(["sandy> ", "answer> "])
+        child.expect(["sandy> ", r"answer \(or: never mind\)> "])
     assert child.isalive()
     child.sendline("this is the red platform")  # a statement without pointing
     child.expect("sandy> ")
@@ -155,3 +155,27 @@ def test_tab_completion_knows_names_classes_and_commands(console: Console_) -> N
     words = console.vocabulary()
     for word in ("platform_a", "outer_wall", "platform", ":help", ":point", "go to"):
         assert word in words
+
+
+def test_a_new_command_drops_a_pending_question_and_no_ends_one(console: Console_) -> None:
+    console.handle("go to the platform")
+    assert console.robot.pending is not None
+    assert "never mind" in console.prompt()  # the prompt says how to get out
+    output_of(console)
+    console.handle("follow me")
+    text = output_of(console)
+    assert "dropped" in text and "answers" not in text
+    assert console.robot.pending is None
+    outcome = console.robot.hear("go to the platform", speaker=None)
+    assert outcome.status == "asked"
+    outcome = console.robot.answer("no")  # a scenario's answer step: the question ends politely
+    assert outcome.status == "done" and "will not" in outcome.reply
+    assert console.robot.pending is None
+
+
+def test_user_text_is_printed_as_plain_text(console: Console_) -> None:
+    console.handle("go to the [/x] \x1b]8;;file:///etc/passwd\x07")
+    text = output_of(console)
+    assert "[/x]" in text and "\x1b" not in text and "\x07" not in text
+    console.handle(":kb [bold]")
+    assert "nothing known matches '[bold]'" in output_of(console)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from kbengine.language.dialogue import resolve_answer
+from kbengine.language.dialogue import classify_reply, is_cancel, is_no, resolve_answer
 from kbengine.language.grounding import GroundingStatus
 from tests.language.helpers import World
 
@@ -76,3 +76,21 @@ def test_answer_to_the_placing_question_grounds_the_whole_command():
                        lexicon=world.lexicon)
     assert r.status is GroundingStatus.GROUNDED
     assert r.roles == {"Theme": "sd1", "Goal": "box_c"}
+
+
+def test_a_reply_is_an_answer_a_new_command_or_a_cancel():
+    world = World("sandy")
+    q = _ask(world)  # "Which platform: platform A (next to the outer wall), platform B, or ...?"
+
+    def kind(text: str) -> str:
+        return classify_reply(q, text, world.kb, world.geometry, lexicon=world.lexicon)
+
+    for text in ("the one next to the wall", "platform C", "B", "the second one"):
+        assert kind(text) == "answer", text
+    for text in ("follow me", "turn on the light"):
+        assert kind(text) == "command", text
+    for text in ("never mind", "No.", "Forget it!", "stop", "cancel", "none of them"):
+        assert kind(text) == "cancel", text
+    assert is_no("no") and is_no("Neither of them") and not is_no("never mind")
+    assert is_cancel("never mind") and not is_cancel("the one next to the wall")
+    assert kind("the purple one") == "answer"  # fits none: still an answer, asked again

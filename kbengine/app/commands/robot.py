@@ -59,7 +59,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
 def cmd_repl(args: argparse.Namespace) -> int:
     from kbengine.app.repl import run_repl
 
-    return run_repl(args.target, kb_dir=Path(args.kb_dir) if args.kb_dir else None)
+    return run_repl(args.target, kb_dir=Path(args.kb_dir).expanduser() if args.kb_dir else None,
+                    fresh=args.fresh)
 
 
 def register(sub) -> None:
@@ -75,5 +76,9 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("repl", help="the interactive console")
     p.add_argument("target", nargs="?", help="a scenario or world file to start from")
-    p.add_argument("--kb-dir", help="where the KB persists between sessions (default ~/.sandy/kb)")
+    p.add_argument("--kb-dir", metavar="DIR",
+                   help="the folder of this world's session (default: one folder per scenario "
+                        "under ~/.sandy/sessions/)")
+    p.add_argument("--fresh", action="store_true",
+                   help="forget the saved session: start from the scenario's knowledge")
     p.set_defaults(func=cmd_repl)
