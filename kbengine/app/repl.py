@@ -96,6 +96,7 @@ class Console_:
         self.last: Any = None
         self.watch_input = False  # run_repl: read "stop" from the terminal while a plan runs
         self._where: tuple[Path, Any, Path | None, bool] | None = None
+        self._kb_dir_world: Path | None = None  # the world whose session --kb-dir holds
         self.load(target, fresh=fresh)
 
     # -- printing ----------------------------------------------------------------------
@@ -130,8 +131,9 @@ class Console_:
             path = named if named.is_file() else path
         scenario = load_scenario(path)
         folder, explicit = None, False
-        if self.kb_dir is not None and (self.robot is None or self._same_file(path)):
-            folder, explicit = self.kb_dir, True
+        if self.kb_dir is not None and self._kb_dir_world in (None, path.resolve()):
+            folder, explicit = self.kb_dir, True  # --kb-dir is the folder of the first world
+            self._kb_dir_world = path.resolve()
         elif self.sessions_dir is not None:
             folder = self.sessions_dir / session_key(path)
         before = self._where
@@ -142,9 +144,6 @@ class Console_:
             if before is not None:
                 self._start(*before, False)
             raise
-
-    def _same_file(self, path: Path) -> bool:
-        return self._where is not None and self._where[0].resolve() == path.resolve()
 
     def _start(self, path: Path, scenario: Any, folder: Path | None, explicit: bool, fresh: bool) -> None:
         from kbengine.agent.robot import Robot

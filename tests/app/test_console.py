@@ -108,6 +108,8 @@ def test_kb_dir_chooses_the_folder_and_belongs_to_one_world(tmp_path: Path) -> N
     s = Session(tmp_path, HOME, "--kb-dir", str(kb_dir))
     assert str(kb_dir) in s.said
     s.say("get the book", r"done: Done\.")
+    s.say(":load " + SPATIAL, r"KB .*\.sandy/sessions/spatial-")  # another world: its own folder
+    s.say(":load " + HOME, re.escape(str(kb_dir)) + " -- resumed")  # back: the chosen folder
     s.quit()
     assert (kb_dir / "journal.jsonl").is_file()
     child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],

@@ -75,7 +75,8 @@ def register(sub) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no narration on stderr")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("repl", help="the interactive console")
-    p.add_argument("target", nargs="?", help="a scenario or world file to start from")
+    p.add_argument("target", nargs="?",
+                   help="a scenario or world file to start from, or a bundled scenario's name (home)")
     p.add_argument("--kb-dir", metavar="DIR",
                    help="the folder of this world's session (default: one folder per scenario "
                         "under ~/.sandy/sessions/)")
