@@ -10,6 +10,7 @@ user text is printed as typed. Every test runs with HOME and the working directo
 from __future__ import annotations
 
 import io
+import os
 import re
 import sys
 import time
@@ -17,6 +18,8 @@ from pathlib import Path
 
 import pexpect
 import pytest
+
+from sim2d.affordance.library import CACHE_ENV
 
 ROOT = Path(__file__).resolve().parents[2]
 HOME = str(ROOT / "scenarios" / "home.toml")
@@ -31,11 +34,19 @@ PROMPT = [IDLE, ANSWER]
 pytestmark = pytest.mark.slow
 
 
+def _env(tmp_path: Path, term: str = "dumb") -> dict[str, str]:
+    """HOME in tmp_path; the test session's affordance cache (tests/conftest.py) shared."""
+    env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": term}
+    if os.environ.get(CACHE_ENV):
+        env[CACHE_ENV] = os.environ[CACHE_ENV]
+    return env
+
+
 class Session:
     """One ``sandy repl`` in a pseudo-terminal; ``said`` is everything it printed."""
 
     def __init__(self, tmp_path: Path, *args: str, term: str = "dumb") -> None:
-        env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": term}
+        env = _env(tmp_path, term)
         self.log = io.StringIO()
         self.child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", *args], cwd=str(tmp_path),
                                    env=env, encoding="utf-8", timeout=60, dimensions=(50, 160))
@@ -113,7 +124,7 @@ def test_kb_dir_chooses_the_folder_and_belongs_to_one_world(tmp_path: Path) -> N
     s.quit()
     assert (kb_dir / "journal.jsonl").is_file()
     child = pexpect.spawn(sys.executable, ["-m", "kbengine", "repl", SPATIAL, "--kb-dir", str(kb_dir)],
-                          cwd=str(tmp_path), env={"HOME": str(tmp_path), "PATH": "/usr/bin:/bin", "TERM": "dumb"},
+                          cwd=str(tmp_path), env=_env(tmp_path),
                           encoding="utf-8", timeout=60)
     child.expect("holds the session of")  # another world's folder is never resumed
     child.expect(pexpect.EOF)
