@@ -30,7 +30,7 @@ messages.pl puts each violation into words.
             supported_by/3             % +M, ?Object, ?Support
           ]).
 
-:- use_module(tbox, [class/2, is_class/2, subclass_of/3, kind_of/3]).
+:- use_module(tbox, [class/2, is_class/2, subclass_of/3, kind_of/3, disjoint_pair/3]).
 :- use_module(abox, [type_of/3]).
 :- use_module(relations, [support_relation/1, negative_relation/2, is_relation/2]).
 
@@ -58,7 +58,7 @@ violation(M, disjoint_class, [C, A, B]) :-
     M:disjoint(A, B),
     distinct(C, ( kind_of(M, C, A), kind_of(M, C, B) )).
 violation(M, disjoint_instance, [E, A, B]) :-
-    M:disjoint(A, B),
+    disjoint_pair(M, A, B),
     distinct(E, ( type_of(M, E, A), type_of(M, E, B) )).
 violation(M, Kind, Details) :-
     M:relation(N, _, _),
@@ -159,13 +159,15 @@ change_violation(M, tell(is_a(C, D)), K, Det) :- !,
     ;   K = disjoint_class, Det = [X, A, B],
         M:disjoint(A, B), kind_of(M, X, C), kind_of(M, X, A), kind_of(M, X, B)
     ;   K = disjoint_instance, Det = [E, A, B],
-        M:disjoint(A, B),
+        disjoint_pair(M, A, B),
         ( kind_of(M, C, A) ; kind_of(M, C, B) ),
         type_of(M, E, C), type_of(M, E, A), type_of(M, E, B)
     ).
 change_violation(M, retract(is_a(C, _)), K, Det) :- !,
     (   \+ is_class(M, C), K = unknown_class, class_use(M, C, Use), Det = [C, Use]
     ;   type_of_lost(M, C, E), entity_fact_violation(M, E, K, Det)
+    ;   K = disjoint_instance, Det = [E, A, B],   % C may have been what lifted a default
+        disjoint_pair(M, A, B), type_of(M, E, A), type_of(M, E, B)
     ).
 change_violation(M, tell(relation(N, D, R)), K, Det) :- !,
     (   K = unknown_class, Det = [X, relation(N, D, R)],
@@ -223,7 +225,7 @@ functional_subject(M, N, S) :-
     distinct(S, M:G).
 
 entity_disjoint(M, E, disjoint_instance, [E, A, B]) :-
-    M:disjoint(A, B),
+    disjoint_pair(M, A, B),
     type_of(M, E, A), type_of(M, E, B).
 
 entity_fact_violation(M, E, K, D) :-

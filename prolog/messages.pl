@@ -9,6 +9,8 @@ terms so that print_message/2 shows the same sentences.
             error_text/2               % +Error, -Text
           ]).
 
+:- use_module(tbox, [default_disjoint/2]).
+
 :- multifile prolog:message//1.
 
 prolog:message(sandy(violation(Kind, Details))) -->
@@ -30,6 +32,10 @@ violation_words(is_a_cycle, [Cs]) -->
     fmt("the classes ~w form an is_a cycle", [L]).
 violation_words(disjoint_class, [C, A, B]) -->
     fmt("the class ~w is under both ~w and ~w, which are disjoint", [C, A, B]).
+violation_words(disjoint_instance, [E, A, B]) -->
+    { default_disjoint(A, B) }, !,
+    fmt("~w cannot be both a ~w and a ~w: the classes are disjoint unless a class is declared under both (is_a(C, ~w) and is_a(C, ~w))",
+        [E, A, B, A, B]).
 violation_words(disjoint_instance, [E, A, B]) -->
     fmt("~w cannot be both a ~w and a ~w: the classes are disjoint", [E, A, B]).
 violation_words(domain, [N, S, O, D]) -->

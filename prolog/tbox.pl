@@ -23,7 +23,17 @@ thing
         `-- shape                 bounding_box
 ```
 
-physical_thing and abstract_thing are disjoint.  `wall` is connecting architecture: the structure between locations (walls separate the
+What cannot be both (basic_disjoint/2): physical_thing and abstract_thing; the kinds of
+physical thing -- location, object (an artefact), connecting_architecture, person, robot --
+pairwise (a person is not a mug, a platform is not a person, a room is not a box); the kinds
+of abstract thing, affordance and spatial_abstraction.  Beyond the basic classes,
+default_disjoint/2 lists classes people expect to exclude each other (furniture is not a
+portable_object, nor a tool); such a pair holds in every KB that has both classes *unless a
+class says so*: a class declared under both (`is_a(folding_chair, furniture)`,
+`is_a(folding_chair, portable_object)`) lifts it.  disjoint_pair/3 is the pair in force in
+a KB, the basic ones, the declared ones (disjoint/2 facts) and the defaults.
+
+`wall` is connecting architecture: the structure between locations (walls separate the
 locations that doors connect), not a movable object.  `furniture`, `container` and the like
 are not basic; scenarios declare them (e.g. `is_a(furniture, object)`).
 
@@ -35,6 +45,8 @@ reflexive version.
           [ basic_is_a/2,          % ?Class, ?Parent
             basic_class/1,         % ?Class
             basic_disjoint/2,      % ?Class1, ?Class2
+            default_disjoint/2,    % ?Class1, ?Class2
+            disjoint_pair/3,       % +M, ?Class1, ?Class2
             tbox_init/1,           % +M
             class/2,               % +M, ?Class
             is_class/2,            % +M, +Class
@@ -70,8 +82,31 @@ basic_is_a(shape, spatial_abstraction).
 basic_is_a(bounding_box, shape).
 
 %! basic_disjoint(?Class1, ?Class2) is nondet.
-%  Disjoint classes of the basic hierarchy: nothing is both physical and abstract.
+%  Disjoint classes of the basic hierarchy: nothing is both physical and abstract, and
+%  the kinds of physical thing (and of abstract thing) exclude each other.
 basic_disjoint(physical_thing, abstract_thing).
+basic_disjoint(A, B) :-
+    member(Parent, [physical_thing, abstract_thing]),
+    findall(C, basic_is_a(C, Parent), Kinds),
+    append(_, [A|Rest], Kinds),
+    member(B, Rest).
+
+%! default_disjoint(?Class1, ?Class2) is nondet.
+%  Classes that are not basic but that people expect to exclude each other; in force in a
+%  KB that has both classes unless a class of it is declared under both.
+default_disjoint(furniture, portable_object).
+default_disjoint(furniture, tool).
+
+%! disjoint_pair(+M, ?Class1, ?Class2) is nondet.
+%  Class1 and Class2 are disjoint in M: declared (disjoint/2, the basic pairs included) or
+%  a default pair of two classes of M that no class of M is under both of.
+disjoint_pair(M, A, B) :-
+    M:disjoint(A, B).
+disjoint_pair(M, A, B) :-
+    default_disjoint(A, B),
+    \+ M:disjoint(A, B),
+    is_class(M, A), is_class(M, B),
+    \+ ( kind_of(M, C, A), kind_of(M, C, B) ).
 
 %! basic_class(?Class) is nondet.
 %  A class of the basic concept hierarchy.
