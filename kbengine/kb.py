@@ -38,8 +38,10 @@ Several :class:`KnowledgeBase` objects may exist at once: each has its own Prolo
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import ctypes
+import sys
 import threading
 import weakref
 from collections.abc import Iterator, Mapping, Sequence
@@ -196,6 +198,18 @@ class _Engine:
             if not self.n.call_predicate(None, self.n.Q_FLAGS, pred, t):
                 raise KBError(f"cannot load {_prolog_file()}: {self._take_exception()}")
         self._py = self.n.predicate(b"py", 2, b"sandy")
+        # atexit runs last-registered first: this runs before pyswip's PL_cleanup
+        atexit.register(self.shutdown)
+
+    def shutdown(self) -> None:
+        """Stop Prolog's own threads (semweb's RDF garbage collector) before the process
+        halts Prolog: halting while that thread runs crashes the process at exit."""
+        with self.lock:
+            try:
+                self._attach()
+                self._request("shutdown")
+            except KBError as exc:
+                print(f"sandy: warning: Prolog shutdown: {exc}", file=sys.stderr)
 
     @classmethod
     def get(cls) -> _Engine:

@@ -25,7 +25,8 @@ transaction.
 :- module(sandy_rdf,
           [ kb_export_rdf/4,           % +M, +File, +Format, -Result
             kb_import_rdf/4,           % +M, +File, +Format, -Result
-            sandy_namespace/1          % -IRI
+            sandy_namespace/1,         % -IRI
+            rdf_stop_gc/0
           ]).
 
 :- use_module(library(semweb/rdf_db), [rdf_assert/4, rdf/4, rdf_save/2, rdf_load/2,
@@ -35,6 +36,18 @@ transaction.
 :- use_module(tbox, [class/2]).
 :- use_module(relations, [stored_predicate/2]).
 :- use_module(messages, [error_text/2]).
+
+%! rdf_stop_gc is det.
+%  Stops semweb's garbage-collection thread (`__rdf_GC`, started with the first RDF
+%  graph) and waits until it has ended.  A host process that halts Prolog
+%  (pyswip's PL_cleanup at Python's exit) unloads rdf_db's shared object while that
+%  thread may still run in it, which crashes the process (SIGSEGV in `__rdf_GC`).
+rdf_stop_gc :-
+    (   catch(thread_property(T, alias('__rdf_GC')), _, fail)
+    ->  catch(( thread_signal(T, thread_exit(stopped)), thread_join(T, _) ), E,
+              print_message(warning, E))
+    ;   true
+    ).
 
 %! sandy_namespace(-IRI) is det.
 sandy_namespace('https://sandy-robot.github.io/kb#').

@@ -316,7 +316,8 @@ kb_bench(M, Goals, Seconds) :-
 %  kbengine.terms.read_canonical reads.  Requests: new, drop(M), run(M, Goal, Vars),
 %  count(M, Goal), run_text(M, Text), apply(M, Changes, Check), violations(M), facts(M),
 %  types(M, E), parse_fact(M, Text), check_changes(M, Changes),
-%  export_rdf(M, File, Format), import_rdf(M, File, Format), bench(M, Goals).
+%  export_rdf(M, File, Format), import_rdf(M, File, Format), bench(M, Goals), shutdown
+%  (stop Prolog's own threads before the host process halts Prolog).
 py(In, Out) :-
     catch(py_request(In, R0), E, error_result(E, R0)),
     format(string(Out), "~k", [R0]).
@@ -346,3 +347,4 @@ py_op(check_changes(M, Changes), R) :- kb_check_changes(M, Changes, R).
 py_op(export_rdf(M, File, Format), R) :- kb_export_rdf(M, File, Format, R).
 py_op(import_rdf(M, File, Format), R) :- kb_import_rdf(M, File, Format, R).
 py_op(bench(M, Goals), R) :- kb_bench(M, Goals, R).
+py_op(shutdown, ok) :- rdf_stop_gc.
