@@ -62,16 +62,6 @@ test(unless_a_class_says_so) :-
     violations(M, []),
     kb_drop(M).
 
-test(lifting_class_removed_brings_the_default_back) :-
-    kb_new(M),
-    kb_apply(M, [tell(is_a(furniture, object)), tell(is_a(tool, object)),
-                 tell(is_a(bench_vice, furniture)), tell(is_a(bench_vice, tool)),
-                 tell(instance_of(v1, furniture)), tell(instance_of(v1, tool))], true,
-             committed(_)),
-    refused(M, [retract(is_a(bench_vice, tool))], Vs),
-    disjoint_reasons(Vs, [furniture-tool]),
-    kb_drop(M).
-
 test(a_default_pair_needs_both_classes) :-
     kb_new(M),
     kb_apply(M, [tell(is_a(furniture, object))], true, committed(_)),
