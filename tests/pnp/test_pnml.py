@@ -166,6 +166,29 @@ def test_dot_and_png(tmp_path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_plan_pictures_are_sized_to_their_content(tmp_path) -> None:
+    from PIL import Image
+
+    from planner.pnp import compile_plan, default_rules
+
+    # five actions with the default fail branches: was 4,705 x 439 px with the labels
+    # inside the execution circles; the flow now runs down with the labels beside it
+    net, _ = cases()["fetch_default_rules"]
+    width, height = Image.open(render_png(net, tmp_path / "fetch.png")).size
+    assert width < 1400 and height < 1200
+    one = compile_plan(["goto(kitchen)"], default_rules(["goto(kitchen)"]), name="one")
+    w1, h1 = Image.open(render_png(one, tmp_path / "one.png")).size
+    assert w1 < width and h1 < height  # grows with the plan, not the labels
+
+
+def test_the_token_is_a_dot_in_its_place_not_an_escaped_newline() -> None:
+    net, _ = cases()["fig_6_5"]
+    dot = dot_string(net)
+    init = next(line for line in dot.splitlines() if line.lstrip().startswith('"p0"'))
+    assert 'label="\u25cf"' in init and "xlabel=<init" in init
+    assert "\\n" not in dot
+
+
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 

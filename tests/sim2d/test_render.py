@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 from PIL import Image
 
@@ -35,3 +37,52 @@ def test_heatmap_is_red_where_values_are_high(tmp_path):
                                                                    int(0.8 * width))
     assert red[:, left].sum() > 10 * max(1, red[:, right].sum())
     assert blue[:, right].sum() > 10 * max(1, blue[:, left].sum())
+
+
+def _belief_pixels(path) -> int:
+    rgb = np.asarray(Image.open(path).convert("RGB"), dtype=int)
+    # the belief colour #8e44ad
+    return int((np.abs(rgb - np.array([0x8E, 0x44, 0xAD])).sum(axis=-1) < 40).sum())
+
+
+def test_believed_positions_are_drawn_beside_the_true_ones_only_where_they_differ(tmp_path):
+    world = World.from_dict(SANDY_WORLD, seed=0)
+    name = sorted(world.entities)[0]
+    true = world.entities[name].center
+    plain = render_png(world, tmp_path / "plain.png")
+    same = render_png(world, tmp_path / "same.png", beliefs={name: true, "robot": world.robot.pose[:2]})
+    moved = render_png(world, tmp_path / "moved.png",
+                       beliefs={name: (true[0] + 1.5, true[1] + 0.5), "ghost": (1.0, 1.0)})
+    assert _belief_pixels(plain) == 0 and _belief_pixels(same) == 0
+    assert _belief_pixels(moved) > 100
+
+
+def test_labels_do_not_overlap_and_rooms_have_their_own_fills(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from sim2d.render import draw_world
+
+    spec = copy.deepcopy(SANDY_WORLD)
+    spec["entities"] += [
+        {"name": "studio", "class": "room", "polygon": [[0, 0], [4, 0], [4, 3], [0, 3]]},
+        {"name": "hall", "class": "room", "polygon": [[4, 0], [8, 0], [8, 3], [4, 3]]},
+    ]
+    world = World.from_dict(spec, seed=0)
+    fig, ax = plt.subplots(figsize=(9, 7))
+    try:
+        draw_world(world, ax)
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        boxes = [t.get_window_extent(renderer) for t in ax.texts if t.get_text()]
+        assert len(boxes) >= len(world.people) + 1
+        overlaps = [(i, j) for i in range(len(boxes)) for j in range(i + 1, len(boxes))
+                    if boxes[i].overlaps(boxes[j])]
+        assert overlaps == []
+        room_fills = {p.get_facecolor() for p in ax.patches if p.get_zorder() == 0}
+        rooms = [e for e in world.entities.values() if e.kind == "area"]
+        assert len(rooms) >= 2 and len(room_fills) == len(rooms)
+    finally:
+        plt.close(fig)
