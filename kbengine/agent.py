@@ -1039,11 +1039,15 @@ class Robot:
         return self.kb.holds(pred, *args)
 
     # ------------------------------------------------------------------ artifacts
+    def believed_positions(self) -> dict[str, tuple[float, float]]:
+        """Where the robot believes each thing of its map is (its geometry's centre)."""
+        return {name: region.centre for name, region in self.geometry.items()}
+
     def write_artifacts(self, out: Path) -> list[Path]:
         """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""
         out.mkdir(parents=True, exist_ok=True)
         written = []
-        sim2d.render_png(self.world, out / "world.png")
+        sim2d.render_png(self.world, out / "world.png", beliefs=self.believed_positions())
         written.append(out / "world.png")
         if self.last_snapshot is not None:
             written += list(planner.write_pddl(self.last_snapshot, self.last_goals, out))

@@ -136,5 +136,5 @@ def run_scenario(
         (out / "trace.jsonl").write_text(report.trace, encoding="utf-8")
         import sim2d
 
-        sim2d.render_png(robot.world, out / "world.png")
+        sim2d.render_png(robot.world, out / "world.png", beliefs=robot.believed_positions())
     return report

@@ -178,6 +178,11 @@ class _LabelPlacer:
     def _box(self, text: Any) -> Any:
         return text.get_window_extent(renderer=self.renderer).expanded(1.08, 1.15)
 
+    def _within_axes(self, box: Any) -> bool:
+        frame = self.ax.get_window_extent(renderer=self.renderer)
+        return (box.x0 >= frame.x0 and box.x1 <= frame.x1
+                and box.y0 >= frame.y0 and box.y1 <= frame.y1)
+
     def fixed(self, x: float, y: float, s: str, **kw: Any) -> None:
         t = self.ax.text(x, y, s, **kw)
         self.boxes.append(self._box(t))
@@ -196,7 +201,7 @@ class _LabelPlacer:
             t.set_position((x + dx, y + dy))
             t.set_ha("center" if dx == 0 else ("left" if dx > 0 else "right"))
             box = self._box(t)
-            if not any(box.overlaps(b) for b in self.boxes):
+            if self._within_axes(box) and not any(box.overlaps(b) for b in self.boxes):
                 break
         self.boxes.append(self._box(t))
         if math.hypot(dx, dy) > radius + 0.3:
