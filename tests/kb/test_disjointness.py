@@ -8,11 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from kbengine.cli import main
+from kbengine.app.cli import main
 from kbengine.errors import KBConsistencyError
 from kbengine.kb import KnowledgeBase
-from kbengine.runner import run_scenario
-from kbengine.scenario import load_scenario
+from kbengine.scenario.format import load_scenario
+from kbengine.scenario.runner import run_scenario
 
 WORLD = """
 name = "contradictions"
