@@ -1,5 +1,5 @@
 """Scenes for ``sandy qsr INPUT.json``: objects as boxes, every ordered pair (or triple)
-related by the chosen calculi (thesis 6.2.1; spec/cli.md).
+related by the chosen calculi (thesis 6.2.1; docs/cli.md).
 
 Input: ``{"objects": [{"name", "x", "y", "w", "l", "heading"?}, ...], "options": {...}}``
 -- a box centred at ``(x, y)`` with extent ``w`` along x and ``l`` along y (QSRlib's

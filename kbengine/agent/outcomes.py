@@ -1,4 +1,4 @@
-"""What the robot reports: the outcome of a command and of a scenario step (spec/cli.md)."""
+"""What the robot reports: the outcome of a command and of a scenario step (docs/cli.md)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ class CommandOutcome:
 
 @dataclass
 class StepOutcome:
-    """The result of one scenario step (shared/spec/cli.md, ``sandy run --json``)."""
+    """The result of one scenario step (docs/cli.md, ``sandy run --json``)."""
 
     index: int
     status: str

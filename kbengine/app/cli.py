@@ -1,4 +1,4 @@
-"""The ``sandy`` command (shared/spec/cli.md).
+"""The ``sandy`` command (docs/cli.md).
 
 Every subcommand lives in a module of :mod:`kbengine.app.commands` exposing
 ``register(subparsers)``; the handler it sets returns an exit code: 0 success, 1 the work

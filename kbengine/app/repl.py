@@ -1,4 +1,4 @@
-"""``sandy repl``: the interactive console (shared/spec/cli.md).
+"""``sandy repl``: the interactive console (docs/cli.md).
 
 Utterances go to the robot as a person would say them; lines starting with ``:`` are
 console commands (``:help`` lists them). A clarification question is answered on the next

@@ -398,7 +398,7 @@ def run_grounding_experiment(
     params: GroundingParameters, *, progress: Callable[[str], None] | None = None,
     kb_cache: bool = True, parse_cache: bool = True,
 ) -> dict[str, Any]:
-    """Run the experiment (thesis 6.3.1); return the summary of shared/spec/cli.md
+    """Run the experiment (thesis 6.3.1); return the summary of docs/cli.md
     (``curve``, ``final``, ``elapsed_s``) with the parameters, the seed, the commands, the
     set model's expected curve, ``notes`` on where ours differs from the thesis, and
     ``rows`` (one per run and step, for the CSV; not in summary.json).

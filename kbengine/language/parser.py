@@ -112,7 +112,7 @@ class Relation:
         return self.grounds[0]
 
     def to_json(self) -> dict[str, Any]:
-        """The JSON form of spec/cli.md: ``{"relation", "ground", ...}``."""
+        """The JSON form of docs/cli.md: ``{"relation", "ground", ...}``."""
         out: dict[str, Any] = {"relation": self.relation, "ground": self.ground.to_json()}
         if len(self.grounds) > 1:
             out["grounds"] = [g.to_json() for g in self.grounds]
@@ -163,7 +163,7 @@ class RefExpr:
                 and self.implicit is None and bool(self.relations))
 
     def to_json(self) -> dict[str, Any]:
-        """The JSON form of spec/cli.md (``text``, ``head``, ``name``, ``properties``,
+        """The JSON form of docs/cli.md (``text``, ``head``, ``name``, ``properties``,
         ``relations``; further keys only when set)."""
         out: dict[str, Any] = {
             "text": self.text, "head": self.head, "name": self.name,

@@ -1,4 +1,4 @@
-"""Scenarios (spec/scenario.md): the file format, the ``[knowledge]`` loader and the bundled
+"""Scenarios (docs/scenario.md): the file format, the ``[knowledge]`` loader and the bundled
 scenarios. The runner that plays a scenario with the robot is
 :mod:`kbengine.scenario.runner` (it stands above the agent, so this face does not import it)."""
 

@@ -1,4 +1,4 @@
-"""Scenario files (shared/spec/scenario.md, v1): load, validate, and locate problems.
+"""Scenario files (docs/scenario.md, v1): load, validate, and locate problems.
 
 A scenario is one TOML file: the simulated world (ground truth), what the robot knows at
 the start (``[knowledge]``), and a list of ``[[steps]]`` with expectations. An invalid file

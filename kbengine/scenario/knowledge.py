@@ -1,4 +1,4 @@
-"""Loading a scenario's ``[knowledge]`` section into a KB (spec/scenario.md; thesis 4.1.1).
+"""Loading a scenario's ``[knowledge]`` section into a KB (docs/scenario.md; thesis 4.1.1).
 
 The section gives the robot's beliefs at the start: ``classes`` (``[child, parent]`` pairs
 extending the basic concept hierarchy), ``known`` (which world entities are already

@@ -1,4 +1,4 @@
-"""The scenario runner: ``sandy run`` (shared/spec/scenario.md, shared/spec/cli.md).
+"""The scenario runner: ``sandy run`` (docs/scenario.md, docs/cli.md).
 
 Plays each step on a :class:`~kbengine.agent.Robot` and checks the step's expectations
 against the robot's reply, grounding and first plan, its KB (read-only goals) and the

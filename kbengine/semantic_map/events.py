@@ -342,7 +342,7 @@ def recognition_events(
 
 def footprint(center: Sequence[float], size: Sequence[float], heading: float | None = None) -> shapely.Geometry:
     """The rectangle of a recognised object: ``size = (width along the front face, depth)``
-    centred at ``center``, the front normal at ``heading`` degrees (spec/scenario.md).
+    centred at ``center``, the front normal at ``heading`` degrees (docs/scenario.md).
 
     Without a heading the width runs along x. A zero size gives the centre point.
 

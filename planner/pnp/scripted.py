@@ -1,6 +1,6 @@
 """Scripted actions and conditions for running a net without a world (``sandy pnp run``).
 
-The outcomes document (docs: shared/spec/cli.md)::
+The outcomes document (docs/cli.md)::
 
     {"actions": {NAME: "success" | "fail" | STEPS},
      "conditions": {ATOM: true | false | [value per step]}}

@@ -1,4 +1,4 @@
-"""``sandy experiment grounding`` (spec/cli.md "Experiments")."""
+"""``sandy experiment grounding`` (docs/cli.md "Experiments")."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``sandy kb export`` and ``sandy kb import`` (spec/cli.md)."""
+"""``sandy kb export`` and ``sandy kb import`` (docs/cli.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``sandy parse`` and ``sandy ground`` (spec/cli.md "Understanding")."""
+"""``sandy parse`` and ``sandy ground`` (docs/cli.md "Understanding")."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``sandy pnp check|run|compile`` (shared/spec/cli.md): JSON fields, statuses, exit codes."""
+"""``sandy pnp check|run|compile`` (docs/cli.md): JSON fields, statuses, exit codes."""
 
 import contextlib
 import io

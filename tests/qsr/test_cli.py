@@ -1,4 +1,4 @@
-"""``sandy qsr`` (spec/cli.md): scenes from JSON, QSRlib traces in the golden format."""
+"""``sandy qsr`` (docs/cli.md): scenes from JSON, QSRlib traces in the golden format."""
 
 from __future__ import annotations
 

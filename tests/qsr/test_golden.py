@@ -93,4 +93,5 @@ def test_argd_bands_change_with_parameters():
 
 def test_golden_readme_says_where_the_copy_came_from():
     text = Path(GOLDEN / "README.md").read_text()
-    assert "strands_qsr_lib" in text and "shared/data/qsrlib" in text
+    assert "strands_qsr_lib" in text and "qsr_lib/tests/data/" in text
+    assert "/work/" not in text and "../" + "shared" not in text

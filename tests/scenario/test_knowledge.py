@@ -1,4 +1,4 @@
-"""Loading a scenario's [knowledge] section (spec/scenario.md "Knowledge vocabulary")."""
+"""Loading a scenario's [knowledge] section (docs/scenario.md "Knowledge vocabulary")."""
 
 from __future__ import annotations
 

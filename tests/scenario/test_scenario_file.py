@@ -1,4 +1,4 @@
-"""The scenario file format (shared/spec/scenario.md): validation and error locations."""
+"""The scenario file format (docs/scenario.md): validation and error locations."""
 
 from pathlib import Path
 

@@ -1,4 +1,4 @@
-"""Every bundled scenario plays and its expectations hold (shared/spec/scenario.md)."""
+"""Every bundled scenario plays and its expectations hold (docs/scenario.md)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``sandy map info|abstract|compare`` (spec/cli.md)."""
+"""``sandy map info|abstract|compare`` (docs/cli.md)."""
 
 from __future__ import annotations
 

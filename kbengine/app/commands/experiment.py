@@ -1,4 +1,4 @@
-"""``sandy experiment NAME``: experiments that reproduce the thesis's results (spec/cli.md
+"""``sandy experiment NAME``: experiments that reproduce the thesis's results (docs/cli.md
 "Experiments"; ``grounding`` is the thought experiment of thesis 6.3.1, Fig. 6.6)."""
 
 from __future__ import annotations

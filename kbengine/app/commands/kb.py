@@ -1,4 +1,4 @@
-"""``sandy kb export|import`` -- a semantic map's knowledge as RDF (spec/cli.md; thesis 4.1).
+"""``sandy kb export|import`` -- a semantic map's knowledge as RDF (docs/cli.md; thesis 4.1).
 
 The scenario is read with the shared loader (:mod:`kbengine.scenario.format`), so an invalid file
 is reported as ``FILE:LINE: field: ...`` and the exported knowledge is exactly the initial

@@ -1,4 +1,4 @@
-"""Subcommands ``sandy map info|abstract|compare`` (spec/cli.md; thesis 4.1.3, 4.3, 6.1.2)."""
+"""Subcommands ``sandy map info|abstract|compare`` (docs/cli.md; thesis 4.1.3, 4.3, 6.1.2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Subcommands ``sandy pnp check|run|compile`` (shared/spec/cli.md; thesis 2.3, 6.2.2).
+"""Subcommands ``sandy pnp check|run|compile`` (docs/cli.md; thesis 2.3, 6.2.2).
 
 Thin: parse the arguments, call :mod:`planner.pnp`, print. Bad input (a malformed PNML,
 plan, rules or outcomes file) is one line on stderr and exit code 2.

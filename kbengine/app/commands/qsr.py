@@ -1,5 +1,5 @@
 """Subcommand ``sandy qsr``: qualitative spatial relations of a scene or a QSRlib trace
-(spec/cli.md, "Parts on their own"; thesis 6.2.1). Thin: parses arguments, calls
+(docs/cli.md, "Parts on their own"; thesis 6.2.1). Thin: parses arguments, calls
 :mod:`qsr`, prints."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Subcommands ``sandy parse`` and ``sandy ground`` (spec/cli.md "Understanding"; thesis
+"""Subcommands ``sandy parse`` and ``sandy ground`` (docs/cli.md "Understanding"; thesis
 6.2.1, Alg. 5).
 
 ``sandy ground`` grounds against a scenario's initial knowledge as the robot of

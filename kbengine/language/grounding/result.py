@@ -95,7 +95,7 @@ class GroundingResult:
     fixed: dict[str, str] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        """The fields ``sandy ground --json`` adds to the parse (spec/cli.md)."""
+        """The fields ``sandy ground --json`` adds to the parse (docs/cli.md)."""
         out: dict[str, Any] = {
             "status": self.status.value,
             "grounding": dict(self.roles),
