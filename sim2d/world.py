@@ -60,6 +60,7 @@ from .worldfile import EntityKind, EntitySpec, SensorModel, WorldSpec, parse_wor
 
 __all__ = [
     "World",
+    "parse_fact",
     "WorldState",
     "DynamicState",
     "load_world",
@@ -123,6 +124,36 @@ class _Plain:
     accumulator: float
     event_counter: int
     rng: np.random.Generator
+
+
+
+_FACT_ARITY = {"on": (2,), "in": (2,), "held_by": (2,), "holding": (1, 2), "near": (2,),
+               "in_front_of": (2,), "at": (2,), "hand_empty": (0,), "attention": (1,)}
+
+
+def parse_fact(fact: str) -> tuple[str, list[str]]:
+    """The predicate and arguments of a world fact (see :meth:`World.holds`); raises
+    :class:`FactError` for bad syntax, an unknown predicate or a wrong arity, so that a
+    scenario's expectations can be checked before anything runs.
+
+    >>> parse_fact("on(sd1, platform_a)")
+    ('on', ['sd1', 'platform_a'])
+    """
+    m = _FACT_RE.match(fact) if isinstance(fact, str) else None
+    if not m:
+        raise FactError(f"malformed world fact {fact!r} (expected pred(arg, ...))")
+    pred, argtext = m.group(1), m.group(2)
+    args = [a.strip() for a in argtext.split(",")] if argtext else []
+    for a in args:
+        if not _NAME_RE.match(a):
+            raise FactError(f"bad argument {a!r} in world fact {fact!r} (expected names)")
+    if pred not in _FACT_ARITY:
+        raise FactError(f"unknown world predicate {pred!r} in {fact!r} (expected one of "
+                        + ", ".join(sorted(_FACT_ARITY)) + ")")
+    if len(args) not in _FACT_ARITY[pred]:
+        raise FactError(f"{pred} takes {' or '.join(map(str, _FACT_ARITY[pred]))} arguments, "
+                        f"got {len(args)} in {fact!r}")
+    return pred, args
 
 
 @dataclass(frozen=True)
@@ -779,22 +810,7 @@ class World:
         inside the room polygon), ``attention(P)``. A name that is not in the world makes
         the fact false; bad syntax or an unknown predicate raises FactError.
         """
-        m = _FACT_RE.match(fact)
-        if not m:
-            raise FactError(f"malformed world fact {fact!r} (expected pred(arg, ...))")
-        pred, argtext = m.group(1), m.group(2)
-        args = [a.strip() for a in argtext.split(",")] if argtext else []
-        for a in args:
-            if not _NAME_RE.match(a):
-                raise FactError(f"bad argument {a!r} in world fact {fact!r} (expected names)")
-        arity = {"on": (2,), "in": (2,), "held_by": (2,), "holding": (1, 2), "near": (2,),
-                 "in_front_of": (2,), "at": (2,), "hand_empty": (0,), "attention": (1,)}
-        if pred not in arity:
-            raise FactError(f"unknown world predicate {pred!r} in {fact!r} (expected one of "
-                            + ", ".join(sorted(arity)) + ")")
-        if len(args) not in arity[pred]:
-            raise FactError(f"{pred} takes {' or '.join(map(str, arity[pred]))} arguments, "
-                            f"got {len(args)} in {fact!r}")
+        pred, args = parse_fact(fact)
         if any(not self.has(a) for a in args):
             return False
         pl = self._plain

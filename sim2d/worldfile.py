@@ -70,6 +70,10 @@ DEFAULT_ITEM_SIZE = (0.1, 0.1)
 _RESERVED_ENTITY_KEYS = frozenset(
     {"name", "class", "center", "size", "heading", "polygon", "on", "in", "held_by"}
 )
+MAX_WORLD_SIDE = 250.0
+"""The longest side of a world in metres (its occupancy grid at 0.05 m has at most
+5000 x 5000 cells)."""
+
 _WORLD_KEYS = frozenset({"size", "walls", "entities", "people", "robot", "sensors"})
 
 
@@ -304,10 +308,10 @@ def _parse_entity(c: _Collector, i: int, e: Mapping[str, Any]) -> dict[str, Any]
             size = None
     heading = None
     if "heading" in e:
-        if _is_number(e["heading"]):
+        if _is_number(e["heading"]) and abs(e["heading"]) <= 360:
             heading = float(e["heading"])
         else:
-            c.add(f"{fld}.heading", f"invalid heading {e['heading']!r}", "degrees (a number)")
+            c.add(f"{fld}.heading", f"invalid heading {e['heading']!r}", "degrees in [-360, 360]")
     polygon = None
     if "polygon" in e:
         raw = e["polygon"]
@@ -385,6 +389,10 @@ def parse_world(section: Mapping[str, Any]) -> WorldSpec:
     elif size is None or size[0] <= 0 or size[1] <= 0:
         c.add("world.size", f"invalid size {section.get('size')!r}", "[width, height], both > 0")
         size = None
+    elif max(size) > MAX_WORLD_SIDE:
+        c.add("world.size", f"size {section.get('size')!r} is too large",
+              f"each side at most {MAX_WORLD_SIDE:g} m")
+        size = None
     walls = _parse_walls(c, section.get("walls"))
 
     raw_entities = [
@@ -399,9 +407,10 @@ def parse_world(section: Mapping[str, Any]) -> WorldSpec:
         name = _name(c, f"{fld}.name", p.get("name")) if "name" in p else None
         if "name" not in p:
             c.add(f"{fld}.name", "missing", "a name")
-        pose = _pose(p.get("pose"))
+        raw_pose = p.get("pose")
+        pose = _pose(raw_pose) if isinstance(raw_pose, list) and len(raw_pose) == 3 else None
         if pose is None:
-            c.add(f"{fld}.pose", f"invalid pose {p.get('pose')!r}", "[x, y, heading]")
+            c.add(f"{fld}.pose", f"invalid pose {raw_pose!r}", "[x, y, heading] (heading in degrees)")
         att = p.get("attention", False)
         if not isinstance(att, bool):
             c.add(f"{fld}.attention", f"invalid attention {att!r}", "true or false")

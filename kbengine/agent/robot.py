@@ -36,7 +36,7 @@ from kbengine.errors import KBError
 from kbengine.kb.engine import KnowledgeBase
 from kbengine.language.lexicon import Lexicon
 from kbengine.scenario.format import Scenario, Step
-from kbengine.scenario.knowledge import load_knowledge
+from kbengine.scenario.knowledge import load_world_knowledge
 
 __all__ = ["CommandOutcome", "Robot", "StepOutcome"]
 
@@ -96,15 +96,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
 
     def _load_knowledge(self, skip: bool = False) -> None:
         if not skip:  # a KB resumed from its journal already holds this knowledge
-            world = self.scenario.world
-            entities = [dict(e) for e in world.get("entities", [])]
-            walls = [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
-            knowledge = dict(self.scenario.knowledge)
-            known = knowledge.get("known", [])
-            if isinstance(known, list):  # named walls are structure: always known
-                knowledge["known"] = list(known) + [w["name"] for w in walls if w["name"] not in known]
-            load_knowledge(self.kb, knowledge, entities=entities + walls,
-                           people=[dict(p) for p in world.get("people", [])])
+            load_world_knowledge(self.kb, self.scenario.world, self.scenario.knowledge)
         for name in self.kb.instances():
             region = self._true_region(name)
             if region is not None:

@@ -14,6 +14,8 @@ is never half-run: :func:`load_scenario` collects every problem it finds and rai
 from __future__ import annotations
 
 import enum
+import functools
+import math
 import re
 import tomllib
 from collections.abc import Iterable, Mapping
@@ -35,6 +37,21 @@ __all__ = [
 ]
 
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
+
+#: Limits on what a scenario file may ask for (docs/scenario.md "Limits"); past one, the
+#: file is refused at load with its line, before anything runs.
+MAX_FILE_BYTES = 1_000_000
+MAX_SEED = 2**32 - 1
+MAX_STEPS = 1000
+MAX_STEP_SECONDS = 3600.0
+"""Simulated seconds of one ``wait`` step (and of ``max_time``, ``change.after``)."""
+MAX_RUN_SECONDS = 36000.0
+"""Simulated seconds of all the ``wait`` steps of one scenario together."""
+MAX_UTTERANCE_CHARS = 500
+MAX_UTTERANCE_WORDS = 60
+"""An utterance past either bound is refused (the parser's work grows with its length)."""
+MAX_TERM_DEPTH = 32
+"""Bracket nesting of a fact or a goal (``f(g(h(...)))``, lists) in Prolog syntax."""
 
 #: The action keys of a step; each step has exactly one.
 ACTION_KEYS = ("say", "observe", "answer", "change", "wait")
@@ -172,9 +189,10 @@ def _field_name(path: tuple[Any, ...]) -> str:
 
 
 class _Checker:
-    def __init__(self, filename: str, locator: _Locator) -> None:
+    def __init__(self, filename: str, locator: _Locator, world: Any = None) -> None:
         self.filename = filename
         self.locator = locator
+        self.world = world
         self.problems: list[str] = []
 
     def problem(self, path: tuple[Any, ...], what: str, expected: str) -> None:
@@ -186,6 +204,9 @@ class _Checker:
                high: float | None = None) -> bool:
         if isinstance(value, bool) or not isinstance(value, int | float):
             self.problem(path, f"{value!r} is not a number", "a number")
+            return False
+        if not math.isfinite(value):
+            self.problem(path, f"{value!r} is not a finite number", "a finite number")
             return False
         if (low is not None and value < low) or (high is not None and value > high):
             self.problem(path, f"{value!r} is out of range", f"a number in [{low}, {high}]")
@@ -209,6 +230,39 @@ class _Checker:
         for key in table:
             if key not in allowed:
                 self.problem(path + (key,), "unknown key", "one of " + ", ".join(sorted(allowed)))
+
+
+def _is_name(value: Any) -> bool:
+    return isinstance(value, str) and bool(NAME_RE.match(value))
+
+
+def _depth(text: str) -> int:
+    """The deepest bracket nesting of Prolog text (quoted atoms and strings skipped)."""
+    depth = deepest = 0
+    quote = ""
+    for ch in text:
+        if quote:
+            if ch == quote:
+                quote = ""
+        elif ch in "'\"`":
+            quote = ch
+        elif ch in "([{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in ")]}":
+            depth -= 1
+    return deepest
+
+
+def _prolog_text(c: _Checker, value: Any, path: tuple[Any, ...], what: str) -> bool:
+    if not isinstance(value, str):
+        c.problem(path, f"{value!r} is not a string", what)
+        return False
+    if _depth(value) > MAX_TERM_DEPTH:
+        c.problem(path, f"nested {_depth(value)} brackets deep",
+                  f"at most {MAX_TERM_DEPTH} levels of nesting")
+        return False
+    return True
 
 
 def _path_of(fld: str) -> tuple[Any, ...]:
@@ -240,12 +294,14 @@ def _check_world(c: _Checker, world: Any) -> set[str]:
         for problem in exc.problems:
             c.problem(_path_of(problem.field), problem.message,
                       problem.expected or "see the scenario format")
-    names: set[str] = set()
-    for key in ("entities", "walls", "people"):
-        for item in world.get(key, []) or []:
-            if isinstance(item, dict) and isinstance(item.get("name"), str):
-                names.add(item["name"])
-    return names
+    return {item["name"] for key in ("entities", "walls", "people") for item in _tables(world, key)
+            if _is_name(item.get("name"))}
+
+
+def _tables(world: Any, key: str) -> list[dict[str, Any]]:
+    """The tables of ``[[world.KEY]]`` (nothing when the value is not an array of tables)."""
+    rows = world.get(key) if isinstance(world, dict) else None
+    return [r for r in rows if isinstance(r, dict)] if isinstance(rows, list) else []
 
 
 def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
@@ -255,9 +311,13 @@ def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
         c.problem(("knowledge",), "not a table", "a [knowledge] table")
         return
     c.unknown_keys(knowledge, KNOWLEDGE_KEYS, ("knowledge",))
-    for pair in knowledge.get("classes", []):
-        if (not isinstance(pair, list) or len(pair) != 2
-                or not all(isinstance(x, str) and NAME_RE.match(x) for x in pair)):
+    classes = knowledge.get("classes", [])
+    if not isinstance(classes, list):
+        c.problem(("knowledge", "classes"), f"{classes!r} is not a list",
+                  "[[child, parent], ...] of class names")
+        classes = []
+    for pair in classes:
+        if not isinstance(pair, list) or len(pair) != 2 or not all(_is_name(x) for x in pair):
             c.problem(("knowledge", "classes"), f"{pair!r} is not a [child, parent] pair",
                       "[[child, parent], ...] of class names")
     known = knowledge.get("known", [])
@@ -266,12 +326,16 @@ def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
             c.problem(("knowledge", "known"), f"{known!r} is not a list", '"all" or a list of names')
         else:
             for name in known:
-                if name not in names:
+                if not _is_name(name) or name not in names:
                     c.problem(("knowledge", "known"), f"{name!r} is not an entity of the world",
                               "names of world entities and named walls; people are always known")
     facts = knowledge.get("facts", [])
-    if not isinstance(facts, list) or not all(isinstance(f, str) for f in facts):
+    if not isinstance(facts, list):
         c.problem(("knowledge", "facts"), "not a list of strings", '["pred(a, b)", ...] in Prolog syntax')
+    else:
+        for fact in facts:
+            _prolog_text(c, fact, ("knowledge", "facts"), '"pred(a, b)" in Prolog syntax')
+    _check_classes_declared(c, knowledge, classes, known)
     words = knowledge.get("words", {})
     if not isinstance(words, dict):
         c.problem(("knowledge", "words"), "not a table", "{ target = [word, ...] }")
@@ -281,6 +345,58 @@ def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
                 c.problem(("knowledge", "words", target), "not a list of words", '["word", ...]')
 
 
+def _check_classes_declared(c: _Checker, knowledge: Mapping[str, Any], classes: list[Any],
+                            known: Any) -> None:
+    """Every class the robot's KB will need -- the class of each known entity, the parent of
+    each declared class -- is declared in ``[knowledge].classes`` or basic."""
+    declared = {p[0] for p in classes if isinstance(p, list) and len(p) == 2 and _is_name(p[0])}
+    basic = set(_basic_classes())
+    for pair in classes:
+        if isinstance(pair, list) and len(pair) == 2 and _is_name(pair[1]):
+            if pair[1] not in declared | basic:
+                c.problem(("knowledge", "classes"), f"the parent class {pair[1]!r} is not declared",
+                          f'declare it too, e.g. ["{pair[1]}", "object"], or use a basic class')
+    world = c.world
+    for i, e in enumerate(_tables(world, "entities")):
+        name, cls = e.get("name"), e.get("class")
+        if not (_is_name(name) and _is_name(cls)):
+            continue
+        if (known == "all" or (isinstance(known, list) and name in known)) \
+                and cls not in declared | basic:
+            c.problem(("world", "entities", i, "class"),
+                      f"the class {cls!r} of the known entity {name!r} is not declared",
+                      f'declare it in [knowledge].classes, e.g. ["{cls}", "object"]')
+
+
+def _check_knowledge_loads(c: _Checker, world: Any, knowledge: Mapping[str, Any]) -> None:
+    from kbengine.errors import KBError
+    from kbengine.kb import KnowledgeBase
+    from kbengine.scenario.knowledge import load_world_knowledge
+
+    kb = KnowledgeBase()
+    try:
+        load_world_knowledge(kb, world or {}, knowledge)
+    except KBError as exc:
+        text = str(exc).removeprefix("knowledge: ")
+        m = re.match(r"knowledge\.(\w+)(?:\[(\d+)\])?: ", text)
+        path: tuple[Any, ...] = ("knowledge", m.group(1)) if m else ("knowledge",)
+        c.problem(path, text, "knowledge the robot can hold: read, typed and consistent")
+    finally:
+        kb.close()
+
+
+@functools.cache
+def _scratch_kb() -> Any:
+    """One empty KB of the process, to check goals and name the basic classes (read-only)."""
+    from kbengine.kb import KnowledgeBase
+
+    return KnowledgeBase()
+
+
+def _basic_classes() -> tuple[str, ...]:
+    return tuple(_scratch_kb().classes())
+
+
 def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> list[Step]:
     out: list[Step] = []
     if steps is None:
@@ -288,6 +404,10 @@ def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> 
     if not isinstance(steps, list):
         c.problem(("steps",), "not an array of tables", "[[steps]] entries")
         return out
+    if len(steps) > MAX_STEPS:
+        c.problem(("steps",), f"{len(steps)} steps", f"at most {MAX_STEPS}")
+        return out
+    waited = 0.0
     for i, raw in enumerate(steps):
         path = ("steps", i)
         if not isinstance(raw, dict):
@@ -306,16 +426,27 @@ def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> 
             if not isinstance(value, str) or not value.strip():
                 c.problem(path + (kind,), f"{value!r} is not a sentence", "a non-empty string")
                 ok = False
+            elif len(value) > MAX_UTTERANCE_CHARS or len(value.split()) > MAX_UTTERANCE_WORDS:
+                c.problem(path + (kind,), f"an utterance of {len(value)} characters, "
+                          f"{len(value.split())} words",
+                          f"at most {MAX_UTTERANCE_CHARS} characters and {MAX_UTTERANCE_WORDS} words")
+                ok = False
         elif kind == "observe":
             if value is not True:
                 c.problem(path + (kind,), f"{value!r}", "observe = true")
                 ok = False
         elif kind == "wait":
-            ok = c.number(value, path + (kind,), low=0.0)
+            ok = c.number(value, path + (kind,), low=0.0, high=MAX_STEP_SECONDS)
+            if ok:
+                waited += float(value)
+                if waited > MAX_RUN_SECONDS:
+                    c.problem(path + (kind,), f"the waits add up to {waited:g} s",
+                              f"at most {MAX_RUN_SECONDS:g} simulated seconds per scenario")
+                    ok = False
         elif kind == "change":
             ok = _check_change(c, value, path + (kind,), names, people)
         by = raw.get("by")
-        if by is not None and by not in people:
+        if by is not None and not (_is_name(by) and by in people):
             c.problem(path + ("by",), f"{by!r} is not a person of the world", "a [[world.people]] name")
             ok = False
         point = raw.get("point")
@@ -324,7 +455,7 @@ def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> 
                 c.problem(path + ("point",), "point goes with say", "say + point")
                 ok = False
             elif isinstance(point, str):
-                if point not in names:
+                if not _is_name(point) or point not in names:
                     c.problem(path + ("point",), f"{point!r} is not in the world", "an entity name or [x, y]")
                     ok = False
             elif not c.point(point, path + ("point",)):
@@ -349,11 +480,15 @@ def _check_change(c: _Checker, value: Any, path: tuple[Any, ...], names: set[str
         return False
     if "move" in value:
         c.unknown_keys(value, ("move", "to", "relation"), path)
-        if value["move"] not in names:
+        if not _is_name(value["move"]) or value["move"] not in names:
             c.problem(path + ("move",), f"{value['move']!r} is not in the world", "an entity name")
             return False
-        if value.get("to") not in names and not (isinstance(value.get("to"), list)):
-            c.problem(path + ("to",), f"{value.get('to')!r} is not in the world", "a support, container, person or [x, y]")
+        to = value.get("to")
+        if isinstance(to, list):
+            if not c.point(to, path + ("to",)):
+                return False
+        elif not _is_name(to) or to not in names:
+            c.problem(path + ("to",), f"{to!r} is not in the world", "a support, container, person or [x, y]")
             return False
         if value.get("relation", "on") not in ("on", "in", "held_by"):
             c.problem(path + ("relation",), f"{value['relation']!r}", "on, in or held_by")
@@ -361,20 +496,20 @@ def _check_change(c: _Checker, value: Any, path: tuple[Any, ...], names: set[str
         return True
     if "remove" in value:
         c.unknown_keys(value, ("remove",), path)
-        if value["remove"] not in names:
+        if not _is_name(value["remove"]) or value["remove"] not in names:
             c.problem(path + ("remove",), f"{value['remove']!r} is not in the world", "an entity name")
             return False
         return True
     if "person" in value:
         c.unknown_keys(value, ("person", "attention", "after"), path)
-        if value["person"] not in people:
+        if not _is_name(value["person"]) or value["person"] not in people:
             c.problem(path + ("person",), f"{value['person']!r} is not a person", "a [[world.people]] name")
             return False
         if not isinstance(value.get("attention"), bool):
             c.problem(path + ("attention",), "missing or not a boolean", "attention = true|false")
             return False
         if "after" in value:
-            return c.number(value["after"], path + ("after",), low=0.0)
+            return c.number(value["after"], path + ("after",), low=0.0, high=MAX_STEP_SECONDS)
         return True
     c.problem(path, "unknown change", "move/to, remove, or person/attention")
     return False
@@ -396,9 +531,46 @@ def _check_expect(c: _Checker, expect: Mapping[str, Any], path: tuple[Any, ...])
             v = expect[key]
             if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
                 c.problem(path + (key,), "not a list of strings", f'{key} = ["...", ...]')
+            elif key in ("world", "world_not"):
+                for fact in v:
+                    _check_world_fact(c, fact, path + (key,))
+            elif key in ("kb", "kb_not"):
+                for goal in v:
+                    if _prolog_text(c, goal, path + (key,), "a goal in Prolog syntax"):
+                        _check_goal(c, goal, path + (key,))
     if "max_time" in expect:
-        c.number(expect["max_time"], path + ("max_time",), low=0.0)
+        c.number(expect["max_time"], path + ("max_time",), low=0.0, high=MAX_RUN_SECONDS)
     return len(c.problems) == before
+
+
+def _check_world_fact(c: _Checker, fact: str, path: tuple[Any, ...]) -> None:
+    from sim2d import FactError
+    from sim2d.world import parse_fact
+
+    try:
+        parse_fact(fact)
+    except FactError as exc:
+        c.problem(path, str(exc), "a world fact of docs/scenario.md, e.g. on(sd1, platform_a)")
+
+
+def _check_goal(c: _Checker, goal: str, path: tuple[Any, ...]) -> None:
+    """The goal reads and calls only the query vocabulary. A binary predicate that no KB
+    knows yet may be a property or a relation the robot learns (``color(P, yellow)``): the
+    runner evaluates ``kb_not`` strictly, so a typo there fails instead of holding."""
+    from kbengine.errors import KBQueryError, KBSyntaxError
+
+    try:
+        _scratch_kb().ask_text(goal, strict=True)
+    except KBSyntaxError as exc:
+        c.problem(path, f"{goal!r} does not read: {_first_line(exc)}", "a goal in Prolog syntax")
+    except KBQueryError as exc:
+        if re.search(r"Unknown procedure: [a-z][a-zA-Z0-9_]*/2 \(not a relation", str(exc)):
+            return  # a property or relation the robot may learn
+        c.problem(path, f"{goal!r}: {_first_line(exc)}", "KB predicates of docs/scenario.md")
+
+
+def _first_line(exc: Exception) -> str:
+    return str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
 
 
 def _line_of(problem: str) -> int:
@@ -416,21 +588,23 @@ def loads_scenario(text: str, filename: str = "<scenario>") -> Scenario:
         line = match.group(1) if match else "1"
         reason = re.sub(r"\s*\(at line \d+, column \d+\)", "", message)
         raise ScenarioError([f"{filename}:{line}: (file): invalid TOML: {reason} (TOML syntax)"]) from None
-    checker = _Checker(filename, _Locator(text))
+    checker = _Checker(filename, _Locator(text), data.get("world"))
     checker.unknown_keys(data, TOP_KEYS, ())
     name = data.get("name", Path(filename).stem)
     if not isinstance(name, str):
         checker.problem(("name",), f"{name!r} is not a string", "a title")
     seed = data.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int):
-        checker.problem(("seed",), f"{seed!r} is not an integer", "an integer seed")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        checker.problem(("seed",), f"{seed!r} is not a seed", f"an integer in [0, {MAX_SEED}]")
         seed = 0
     world = data.get("world")
     names = _check_world(checker, world)
-    people = {p["name"] for p in (world or {}).get("people", []) if isinstance(p, dict) and "name" in p}
+    people = {p["name"] for p in _tables(world, "people") if _is_name(p.get("name"))}
     knowledge = data.get("knowledge", {})
     _check_knowledge(checker, knowledge, names - people)  # people are always known
     steps = _check_steps(checker, data.get("steps"), names, people)
+    if not checker.problems:  # the robot's initial KB must load: facts read, no contradiction
+        _check_knowledge_loads(checker, world, knowledge or {})
     if checker.problems:
         raise ScenarioError(sorted(checker.problems, key=_line_of))
     return Scenario(name=str(name), seed=int(seed), world=world or {}, knowledge=knowledge or {},
@@ -440,8 +614,15 @@ def loads_scenario(text: str, filename: str = "<scenario>") -> Scenario:
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file; raise :class:`ScenarioError` on any problem."""
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise ScenarioError([f"{path}:1: (file): not a regular file (a TOML file)"])
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open("rb") as f:
+            data = f.read(MAX_FILE_BYTES + 1)
+        if len(data) > MAX_FILE_BYTES:
+            raise ScenarioError([f"{path}:1: (file): larger than {MAX_FILE_BYTES} bytes "
+                                 "(a scenario file of at most 1 MB)"])
+        text = data.decode("utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError([f"{path}:1: (file): cannot read the file: {exc} (a readable UTF-8 TOML file)"]) from None
     scenario = loads_scenario(text, str(path))

@@ -25,7 +25,8 @@ from kbengine.kb.terms import Change, is_name
 if TYPE_CHECKING:
     from kbengine.kb.engine import KnowledgeBase, TransactionResult
 
-__all__ = ["ENTITY_KEYS", "entity_changes", "knowledge_changes", "load_knowledge"]
+__all__ = ["ENTITY_KEYS", "entity_changes", "knowledge_changes", "load_knowledge",
+           "load_world_knowledge"]
 
 #: Keys of a world entity that are not properties.
 ENTITY_KEYS = frozenset({"name", "class", "center", "size", "heading", "polygon", "on", "in",
@@ -168,3 +169,17 @@ def load_knowledge(kb: KnowledgeBase, section: Mapping[str, Any], *,
     return result
 
 
+
+
+def load_world_knowledge(kb: KnowledgeBase, world: Mapping[str, Any],
+                         section: Mapping[str, Any]) -> TransactionResult:
+    """Load a scenario's ``[knowledge]`` about its ``[world]``: the section, with every
+    named wall known (walls are structure) and every person of the world."""
+    entities = [dict(e) for e in world.get("entities", [])]
+    walls = [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
+    knowledge = dict(section)
+    known = knowledge.get("known", [])
+    if isinstance(known, list):
+        knowledge["known"] = list(known) + [w["name"] for w in walls if w["name"] not in known]
+    return load_knowledge(kb, knowledge, entities=entities + walls,
+                          people=[dict(p) for p in world.get("people", [])])

@@ -78,11 +78,14 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
         if got != want:
             unmet.append(f"plan begins {outcome.plan[: len(want)]}, expected {list(expect['plan'])}")
     for goal in expect.get("kb", []):
-        if not _kb_holds(robot, goal):
-            unmet.append(f"kb: {goal} does not hold")
+        holds, error = _kb_holds(robot, goal, strict=False)
+        if not holds:
+            unmet.append(f"kb: {goal} does not hold" + (f" ({error})" if error else ""))
     for goal in expect.get("kb_not", []):
-        if _kb_holds(robot, goal):
-            unmet.append(f"kb_not: {goal} holds")
+        # strict: a predicate nothing in the KB has (a typo) is an error, never "holds not"
+        holds, error = _kb_holds(robot, goal, strict=True)
+        if holds or error:
+            unmet.append(f"kb_not: {goal} " + (f"cannot be evaluated: {error}" if error else "holds"))
     for fact in expect.get("world", []):
         if not robot.world.holds(fact):
             unmet.append(f"world: {fact} does not hold")
@@ -98,11 +101,12 @@ def _norm(action: str) -> str:
     return "".join(action.split())
 
 
-def _kb_holds(robot: Robot, goal: str) -> bool:
+def _kb_holds(robot: Robot, goal: str, *, strict: bool) -> tuple[bool, str | None]:
+    """Whether the goal holds in the robot's KB, and the error when it cannot be evaluated."""
     try:
-        return bool(robot.kb.ask_text(goal))
-    except KBError:
-        return False
+        return bool(robot.kb.ask_text(goal, strict=strict)), None
+    except KBError as exc:
+        return False, str(exc).strip().splitlines()[0]
 
 
 def run_scenario(

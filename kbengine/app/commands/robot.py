@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ def _narrator(quiet: bool):
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from kbengine.scenario.format import load_scenario
+    from kbengine.scenario.format import MAX_SEED, load_scenario
 
     scenarios = []
     problems: list[str] = []
@@ -26,9 +27,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             scenarios.append(load_scenario(path))
         except ScenarioError as exc:
             problems += exc.problems
+    if args.seed is not None:
+        if not 0 <= args.seed <= MAX_SEED:
+            problems.append(f"--seed: {args.seed} is not a seed (an integer in [0, {MAX_SEED}])")
+        scenarios = [dataclasses.replace(s, seed=args.seed) for s in scenarios]
     if problems:
         for line in problems:
             print(line, file=sys.stderr)
+        if args.json:  # --json always prints a JSON document, errors included
+            print(json.dumps({"error": "invalid input", "problems": problems}, indent=2))
         return 2
     from kbengine.scenario.runner import run_scenario
 
@@ -72,6 +79,7 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON document on stdout")
     p.add_argument("--out", help="write trace.jsonl, world.png and events.jsonl (several scenarios: DIR/NAME/)")
     p.add_argument("-q", "--quiet", action="store_true", help="no narration on stderr")
+    p.add_argument("--seed", type=int, help="play with this seed instead of each file's own")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("repl", help="the interactive console")
     p.add_argument("target", nargs="?", help="a scenario or world file to start from")
