@@ -39,6 +39,9 @@ from planner.pnp.rules import Rule, coerce_rules, parse_rule
 
 __all__ = ["compile_plan", "parse_plan", "load_plan", "normalize_action", "PlanItem"]
 
+MAX_PLAN_DEPTH = 32
+"""Nesting of ``{ }`` blocks and ``< >`` conditionals in plan text (the parser is recursive)."""
+
 _ACTION_WORD = re.compile(r"^[^\s;:<>{}!\[\]?|]+$")
 
 
@@ -128,10 +131,14 @@ class _Parser:
         if depth != 0:
             raise self.error("unbalanced parentheses in an action", start)
         raw = re.sub(r"\s*\|\s*", "|", raw)
-        items: list[PlanItem] = []
-        for word in _split_top(raw):
-            items.append(self.action_word(word, start))
-        return items
+        words = _split_top(raw)
+        if len(words) == 2 and words[0] in ("LABEL", "GOTO"):
+            words = [f"{words[0]}_{words[1]}"]
+        if len(words) > 1:  # "goto kitchen": one step is one action
+            hint = f"{words[0]}({','.join(words[1:])})"
+            raise self.error(f"{' '.join(words)!r} is {len(words)} words, not one action "
+                             f"(separate steps with ';', arguments in parentheses: {hint})", start)
+        return [self.action_word(word, start) for word in words]
 
     def action_word(self, word: str, start: int) -> PlanItem:
         m = re.match(r"^(LABEL|GOTO)[_ ]?(.+)$", word)
@@ -231,6 +238,13 @@ def _strip_comments(text: str) -> str:
 def parse_plan(text: str, *, source: str = "plan") -> list[PlanItem]:
     """Parse plan text (linear or inline, see the module doc) into plan items."""
     parser = _Parser(_strip_comments(text), source)
+    depth = deepest = 0
+    for ch in parser.s:
+        depth += 1 if ch in "{<" else -1 if ch in "}>" else 0
+        deepest = max(deepest, depth)
+    if deepest > MAX_PLAN_DEPTH:
+        raise PNPPlanSyntaxError(f"{source}: blocks nested {deepest} levels deep "
+                                 f"(at most {MAX_PLAN_DEPTH})")
     items = parser.seq("")
     if parser.i < len(parser.s):
         raise parser.error("unexpected text")
@@ -448,15 +462,17 @@ class _Builder:
 
 
 def compile_plan(actions: Sequence[str] | str, rules: str | Sequence[Rule] = (), *,
-                 sensing: Mapping[str, str] | None = None, name: str = "plan") -> PetriNetPlan:
+                 sensing: Mapping[str, str] | None = None, name: str = "plan",
+                 source: str = "plan") -> PetriNetPlan:
     """Compile a linear or inline plan plus execution rules to a Petri Net Plan (thesis 6.2.2).
 
     ``actions`` is a sequence of action strings (each may end in ``|SECONDS``, a timeout) or
     of the planner's ``(name, args)`` tuples, or plan text (see the module doc); ``rules`` is rule text in PNPgen's syntax or
     :class:`~planner.pnp.rules.Rule` objects, applied to every matching action of the plan
     in order (not to the recovery actions they add); ``sensing`` maps a sensing action to
-    the KB query whose answer picks its branch. Raises :class:`PNPPlanSyntaxError` or
-    :class:`PNPRuleError` on bad input.
+    the KB query whose answer picks its branch; ``source`` names the plan text in error
+    messages (its file). Raises :class:`PNPPlanSyntaxError` or :class:`PNPRuleError` on bad
+    input.
 
     >>> net = compile_plan("goto(a); goto(b)", "*if* action_failed *during* goto *do* fail_plan")
     >>> sorted(t.label for t in net.transitions.values() if "fail" in t.label)
@@ -464,7 +480,7 @@ def compile_plan(actions: Sequence[str] | str, rules: str | Sequence[Rule] = (),
     """
     builder = _Builder(name, sensing or {})
     if isinstance(actions, str):
-        items = parse_plan(actions)
+        items = parse_plan(actions, source=source)
     else:
         parser = _Parser("", "plan")
         items = []

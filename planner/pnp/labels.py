@@ -287,6 +287,10 @@ def _tokenize_guard(text: str) -> list[str]:
 _OPERATORS = ("and", "or", "not")
 
 
+MAX_GUARD_DEPTH = 32
+"""Parenthesis nesting of a guard (the parser is recursive)."""
+
+
 def parse_guard(text: str) -> Guard:
     """Parse a guard in prefix form; outer parentheses are optional; empty is true.
 
@@ -298,6 +302,12 @@ def parse_guard(text: str) -> Guard:
     tokens = _tokenize_guard(text)
     if not tokens:
         return TRUE
+    depth = deepest = 0
+    for tok in tokens:
+        depth += 1 if tok == "(" else -1 if tok == ")" else 0
+        deepest = max(deepest, depth)
+    if deepest > MAX_GUARD_DEPTH:
+        raise PNPLabelError(f"guard nested {deepest} levels deep (at most {MAX_GUARD_DEPTH})")
     if tokens[0] in _OPERATORS:  # outer parentheses left out
         tokens = ["(", *tokens, ")"]
     pos = 0

@@ -22,6 +22,7 @@ from typing import Any
 
 from planner.pnp.errors import PNPFormatError
 from planner.pnp.executor import ActionStatus
+from planner.pnp.model import PetriNetPlan
 
 __all__ = ["ScriptedAction", "Outcomes", "parse_outcomes", "load_outcomes"]
 
@@ -66,6 +67,21 @@ class Outcomes:
 
     actions: dict[str, int | str] = field(default_factory=dict)
     conditions: dict[str, bool | list[bool]] = field(default_factory=dict)
+
+    def check_against(self, net: PetriNetPlan, *, source: str = "outcomes") -> None:
+        """Refuse an outcome for an action or a condition the net does not have (a typo
+        would otherwise be ignored silently); raises :class:`PNPFormatError`."""
+        actions = set(net.actions())
+        functors = {a.split("(", 1)[0] for a in actions}
+        for name in self.actions:
+            if name not in actions and name not in functors:
+                raise PNPFormatError(f"{source}: actions.{name}: no such action in the net "
+                                     f"(its actions: {', '.join(sorted(actions)) or 'none'})")
+        conditions = set(net.conditions())
+        for atom in self.conditions:
+            if atom not in conditions:
+                raise PNPFormatError(f"{source}: conditions.{atom}: no guard of the net reads it "
+                                     f"(its conditions: {', '.join(sorted(conditions)) or 'none'})")
 
     def factory(self) -> Callable[[str, tuple[str, ...]], ScriptedAction]:
         """An action factory for :class:`planner.pnp.Executor`."""
@@ -136,4 +152,6 @@ def load_outcomes(path: str | Path) -> Outcomes:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
         raise PNPFormatError(f"{path}:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from None
+    except RecursionError:
+        raise PNPFormatError(f"{path}: JSON nested too deeply") from None
     return parse_outcomes(data, source=str(path))

@@ -146,3 +146,47 @@ def test_bad_outcomes_and_bad_plans_exit_2(compiled, tmp_path) -> None:
     assert r.returncode == 2 and "bad.er:1" in r.stderr
     r = sandy("check", str(tmp_path / "missing.pnml"))
     assert r.returncode == 2
+
+
+def test_compile_refuses_words_that_are_not_one_action_and_names_the_file(tmp_path) -> None:
+    plan = tmp_path / "words.txt"
+    plan.write_text("goto kitchen; pick mug\n")
+    r = sandy("compile", str(plan), "-o", str(tmp_path / "w.pnml"))
+    assert r.returncode == 2 and not (tmp_path / "w.pnml").exists()
+    assert f"{plan}: 'goto kitchen' is 2 words" in r.stderr and "goto(kitchen)" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_run_refuses_outcomes_for_actions_or_conditions_the_net_lacks(compiled, tmp_path) -> None:
+    for doc, field in (({"actions": {"gotoo": "fail"}}, "actions.gotoo"),
+                       ({"conditions": {"on(sd1,platform_z)": True}}, "conditions.on(sd1,platform_z)")):
+        outcomes = tmp_path / "o.json"
+        outcomes.write_text(json.dumps(doc))
+        r = sandy("run", str(compiled / "plan.pnml"), "--outcomes", str(outcomes))
+        assert r.returncode == 2 and f"{outcomes}: {field}" in r.stderr, r.stderr
+    outcomes.write_text(json.dumps({"actions": {"pick": "fail", "goto(platform_a)": 2}}))
+    assert sandy("run", str(compiled / "plan.pnml"), "--outcomes", str(outcomes)).returncode == 1
+
+
+def test_deeply_nested_outcomes_are_refused(compiled, tmp_path) -> None:
+    outcomes = tmp_path / "deep.json"
+    outcomes.write_text("[" * 100000 + "]" * 100000)
+    r = sandy("run", str(compiled / "plan.pnml"), "--outcomes", str(outcomes))
+    assert r.returncode == 2 and "nested too deeply" in r.stderr
+
+
+@pytest.mark.parametrize(("plan", "rules", "message"), [
+    ("{" * 3000 + "a" + "}" * 3000, None, "blocks nested 3000 levels deep"),
+    ("goto(a)", "*if* " + "(not " * 3000 + "x" + ")" * 3000 + " *during* goto *do* skip_action",
+     "guard nested 3000 levels deep"),
+    ("goto(a)", b"\xff\xfe\x00binary", "not UTF-8 text"),
+])
+def test_hostile_plans_and_rules_exit_2_with_a_message(tmp_path, plan, rules, message) -> None:
+    (tmp_path / "p.txt").write_text(plan)
+    args = ["compile", str(tmp_path / "p.txt"), "-o", str(tmp_path / "p.pnml")]
+    if rules is not None:
+        path = tmp_path / "r.er"
+        path.write_bytes(rules) if isinstance(rules, bytes) else path.write_text(rules)
+        args += ["--rules", str(path)]
+    r = sandy(*args)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr

@@ -50,6 +50,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
         if args.dot:
             pnp.write_dot(net, Path(args.dot))
             print(f"wrote {args.dot}", file=sys.stderr)
+    holds = plan is not None and not doc["plan"] and doc.get("plan_status") == "solved"
+    if holds:
+        doc["message"] = "the goal already holds: nothing to do"
+    elif not doc["plan"]:
+        doc["message"] = (doc.get("reason") or grounding.message or grounding.question
+                          or _WHY.get(status, f"no plan ({status})"))
     if args.json:
         print(json.dumps(doc, indent=2))
     else:
@@ -58,9 +64,18 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print(f"question: {doc['question']}")
         for i, action in enumerate(doc["plan"], 1):
             print(f"{i:3d}. {action}")
-        if plan is not None and not doc["plan"]:
-            print(f"no plan: {doc.get('plan_status')} {doc.get('reason') or ''}")
-    return 0 if doc["plan"] else 1
+        if not doc["plan"]:
+            print(f"no plan: {doc['message']}" if not holds else doc["message"])
+    return 0 if doc["plan"] or holds else 1
+
+
+_WHY = {
+    "not_understood": "the utterance was not understood as a command",
+    "unsupported": "the command asks for something no action of the robot does",
+    "unknown": "the command names something the robot does not know",
+    "inconsistent": "the command contradicts what the robot knows",
+    "ambiguous": "the command could mean more than one thing",
+}
 
 
 def register(sub) -> None:

@@ -110,6 +110,7 @@ def _check(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     net = read_pnml(args.plan)
     outcomes = load_outcomes(args.outcomes) if args.outcomes else Outcomes()
+    outcomes.check_against(net, source=str(args.outcomes))
     if args.max_steps < 1:
         print("sandy pnp run: error: --max-steps must be at least 1", file=sys.stderr)
         return 2
@@ -155,6 +156,10 @@ def _compile(args: argparse.Namespace) -> int:
         except OSError as exc:
             print(f"sandy pnp compile: error: {args.rules}: {exc.strerror}", file=sys.stderr)
             return 2
+        except UnicodeDecodeError as exc:
+            print(f"sandy pnp compile: error: {args.rules}: not UTF-8 text ({exc.reason} at "
+                  f"byte {exc.start})", file=sys.stderr)
+            return 2
         rules = parse_rules(rules_text, source=str(args.rules))
     if args.default_rules:
         rules = [*rules, *default_rules()]
@@ -166,7 +171,7 @@ def _compile(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return 2
         sensing[action.strip()] = query.strip()
-    net = compile_plan(text, rules, sensing=sensing, name=args.plan.stem)
+    net = compile_plan(text, rules, sensing=sensing, name=args.plan.stem, source=str(args.plan))
     if args.output:
         write_pnml(net, args.output, flavour=args.flavour)
     elif not args.json:
