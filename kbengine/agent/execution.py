@@ -16,6 +16,7 @@ from kbengine.errors import KBError
 from kbengine.kb.terms import Var
 from kbengine.language.grounding.result import GroundingResult
 from kbengine.language.parser import Frame
+from sim2d import SimError
 
 __all__ = ["Execution"]
 
@@ -196,7 +197,7 @@ class Execution(RobotBase):
         if self.affordances is not None and name in ("goto", "handover", "receive", "follow"):
             try:
                 pose = self.affordances.best_pose(self.world, name, args)
-            except Exception:  # an affordance that cannot be evaluated: the action's default pose
+            except (SimError, ValueError):  # an affordance that cannot be evaluated: the default pose
                 pose = None
             if pose is not None:
                 detail = f" -- the afforded pose is ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.0f}°)"

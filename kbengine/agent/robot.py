@@ -207,7 +207,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             try:
                 pnp.render_png(self.last_net, out / "plan.png")
                 written.append(out / "plan.png")
-            except Exception as exc:  # graphviz missing: the DOT file is still there
+            except pnp.PNPRenderError as exc:  # graphviz missing: the DOT file is still there
                 self.narrate(f"(could not render plan.png: {exc})")
         return written
 

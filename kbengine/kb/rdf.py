@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from kbengine.errors import KBConsistencyError, KBInputError
+from kbengine.errors import KBConsistencyError, KBError, KBInputError
 from kbengine.kb.terms import Term, change_of
 
 if TYPE_CHECKING:
@@ -60,7 +60,7 @@ def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None) -
         outcome = kb.apply(changes)
     except KBInputError:
         raise
-    except Exception as exc:  # a fact the KB cannot store (bad names)
+    except KBError as exc:  # a fact the KB cannot store (bad names)
         raise KBInputError(f"{path}: {exc}") from None
     if not outcome.committed:
         raise KBConsistencyError(list(outcome.violations))

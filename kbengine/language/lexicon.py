@@ -26,6 +26,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from kbengine.errors import KBError
+
 #: Colours every robot can name, whether or not the KB mentions them yet.
 BUILTIN_COLORS = (
     "red", "green", "blue", "yellow", "white", "black", "grey", "gray", "orange", "purple",
@@ -187,7 +189,7 @@ class Lexicon:
         for key in property_keys:
             try:
                 rows = kb.ask(key, _var(kb, "E"), _var(kb, "V"))
-            except Exception:  # noqa: BLE001 - a key the KB does not know has no values
+            except KBError:  # a key the KB does not know has no values
                 rows = []
             props.extend((key, str(r["V"])) for r in rows)
         lex = cls.from_lists(classes=list(class_parents), names=names, properties=props,
@@ -251,12 +253,12 @@ def _kb_words(kb: Any) -> list[tuple[str, str]]:
                     else:
                         out.append((str(r[0]), str(r[1])))
                 return out
-            except Exception:  # noqa: BLE001
+            except KBError:
                 pass
     for pred in ("word", "lexical_reference", "has_word"):
         try:
             rows = kb.ask(pred, _var(kb, "W"), _var(kb, "T"))
             return [(str(r["W"]), str(r["T"])) for r in rows]
-        except Exception:  # noqa: BLE001
+        except KBError:
             continue
     return []

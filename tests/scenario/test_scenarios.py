@@ -44,7 +44,9 @@ def test_malformed_scenario_exits_2_naming_line_and_field_and_runs_nothing(tmp_p
 def test_a_valid_and_an_invalid_file_together_run_nothing() -> None:
     result = sandy("run", "scenarios/unknown_word.toml", "scenarios/bad/malformed.toml", "--json")
     assert result.returncode == 2
-    assert result.stdout == ""
+    doc = json.loads(result.stdout)  # --json prints a JSON document, errors included
+    assert "scenarios" not in doc and doc["error"] == "invalid input"
+    assert all("scenarios/bad/malformed.toml:" in p for p in doc["problems"])
 
 
 @pytest.mark.slow

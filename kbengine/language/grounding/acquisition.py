@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from kbengine.errors import KBError
 from kbengine.language.grounding.candidates import (
     _RETURN_VERBS,
     SYMBOLIC_RELATIONS,
@@ -264,7 +265,7 @@ def commit_learned(kb: Any, result: GroundingResult) -> None:
     changes += [Change.tell(*f) for f in result.learned]
     try:
         tx = kb.apply(changes)
-    except Exception as exc:  # noqa: BLE001 - a malformed fact is a rejection, not a crash
+    except KBError as exc:  # a malformed fact is a rejection, not a crash
         result.status = GroundingStatus.INCONSISTENT
         result.message = f"That contradicts what I know: {exc}"
         result.violations = [str(exc)]

@@ -8,6 +8,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from shapely.errors import GEOSException
+
 from kbengine.language.grounding.questions import class_words, describe_expr, ordinal_word
 from kbengine.language.grounding.view import (
     MAP_TREES,
@@ -18,6 +20,7 @@ from kbengine.language.grounding.view import (
 )
 from kbengine.language.lexicon import humanize
 from kbengine.language.parser import Frame, RefExpr, Relation
+from qsr.errors import QSRError
 
 __all__ = [
     "Candidates",
@@ -62,6 +65,9 @@ SEED_RADIUS = 3.0
 #: Bring-like verbs whose Placing reading needs the object in someone's hands.
 _RETURN_VERBS = ("bring", "carry", "return", "take")
 
+
+_GEOMETRY_ERRORS = (QSRError, GEOSException, ValueError)
+"""What a spatial relation on degenerate or odd geometry may raise: it then says nothing."""
 
 _SPEAKER_WORDS = ("me", "myself", "us", "here")
 
@@ -416,7 +422,7 @@ class Grounder:
         for region in regions[:16]:
             try:
                 r = qsr.evaluate(rel, self.geometry[n], [region])
-            except Exception:  # noqa: BLE001 - a degenerate geometry says nothing
+            except _GEOMETRY_ERRORS:  # a degenerate geometry says nothing
                 continue
             if r.holds:
                 return True, r.explanation
@@ -457,7 +463,7 @@ class Grounder:
                 try:
                     hits = index.query(relation, grounds if len(grounds) > 1 else grounds[0],
                                        **({"observer": observer} if observer else {}))
-                except Exception:  # noqa: BLE001
+                except _GEOMETRY_ERRORS:
                     hits = []
                 for region, res in hits:
                     old = margins.get(region.name)
@@ -472,7 +478,7 @@ class Grounder:
                 for grounds in pairs:
                     try:
                         res = qsr.evaluate(relation, self.geometry[n], grounds, observer=observer)
-                    except Exception:  # noqa: BLE001
+                    except _GEOMETRY_ERRORS:
                         continue
                     if res.holds and (best is None or res.margin > best[0]):
                         best = (res.margin, res.explanation)
@@ -513,7 +519,7 @@ class Grounder:
         observer = self.geometry.get(self.robot)
         try:
             ranked = qsr.superlative(name, regions, observer=observer)
-        except Exception as exc:  # noqa: BLE001
+        except _GEOMETRY_ERRORS as exc:
             cands.notes.append(f"'{name}' not used ({exc})")
             return
         best = ranked[0][0].name

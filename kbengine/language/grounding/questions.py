@@ -8,6 +8,7 @@ import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from kbengine.errors import KBError
 from kbengine.language.grounding.view import MAP_TREES, KBView
 from kbengine.language.lexicon import humanize
 from kbengine.language.parser import RefExpr
@@ -93,7 +94,7 @@ def locations_of(view: KBView, entities: Sequence[str]) -> dict[str, list[tuple[
     for pred in ("on", "in", "at"):
         try:
             rows = view.rows_for(names, f"{pred}(E, Y)", "E")
-        except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+        except KBError:  # a predicate the KB does not know has no facts
             rows = []
         for r in rows:
             out[str(r["E"])].append((pred, str(r["Y"])))

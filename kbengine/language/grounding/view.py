@@ -8,6 +8,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from kbengine.errors import KBError
+
 __all__ = [
     "KBView",
     "MAP_TREES",
@@ -121,7 +123,7 @@ class KBView:
     def ask(self, pred: str, *args: Any) -> list[dict[str, Any]]:
         try:
             return self.kb.ask(pred, *args)
-        except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+        except KBError:  # a predicate the KB does not know has no facts
             return []
 
     def collect(self, template: str, goal: str) -> list[Any]:
@@ -142,7 +144,7 @@ class KBView:
                     raise ValueError(cls)
                 found = self.collect("E", f"type_of(E, {atom_text(cls)})")
                 self._inst[cls] = sorted({str(e) for e in found})
-            except Exception:  # noqa: BLE001 - an unknown class has no instances
+            except (KBError, ValueError):  # an unknown class has no instances
                 self._inst[cls] = []
         return self._inst[cls]
 
@@ -152,7 +154,7 @@ class KBView:
         if cls not in self._count:
             try:
                 self._count[cls] = int(self.kb.count("type_of", self.Var("E"), cls))
-            except Exception:  # noqa: BLE001
+            except KBError:
                 self._count[cls] = 0
         return self._count[cls]
 
@@ -176,12 +178,12 @@ class KBView:
                 found = {str(e) for e in self.collect(
                     "E", f"{seed_goal}, type_of(E, {atom_text(cls)})")}
                 return [n for n in names if n in found]
-            except Exception:  # noqa: BLE001 - ask with the names below
+            except KBError:  # ask with the names below
                 pass
         goal = f"member(E, [{', '.join(atom_text(n) for n in names)}]), type_of(E, {atom_text(cls)})"
         try:
             return sorted({str(e) for e in self.collect("E", goal)})
-        except Exception:  # noqa: BLE001 - fall back to the full list
+        except KBError:  # fall back to the full list
             inst = set(self.instances(cls))
             return [n for n in names if n in inst]
 
@@ -208,7 +210,7 @@ class KBView:
             try:
                 rows = self.kb.ask_text(goal)
                 found = str(rows[0]["E"]) if rows else None
-            except Exception:  # noqa: BLE001 - fall back to one query per name
+            except KBError:  # fall back to one query per name
                 found = next((n for n in todo if not self.types(n)), None)
             if found is not None:
                 self._types[found] = []
@@ -221,7 +223,7 @@ class KBView:
         if entity not in self._types:
             try:
                 self._types[entity] = [str(c) for c in self.kb.type_of(entity)]
-            except Exception:  # noqa: BLE001
+            except KBError:
                 self._types[entity] = []
         return self._types[entity]
 
@@ -279,7 +281,7 @@ class KBView:
             for pred in preds:
                 for r in self.rows_for(todo, f"{pred}(X, G)", "G"):
                     found[str(r["G"])].add(str(r["X"]))
-        except Exception:  # noqa: BLE001 - a predicate the KB does not know: ask one by one
+        except KBError:  # a predicate the KB does not know: ask one by one
             return
         for g, xs in found.items():
             self._rel_to[(rel, g)] = xs
@@ -293,7 +295,7 @@ class KBView:
         try:
             for r in self.rows_for(todo, "prop(E, K, V)", "E"):
                 found[str(r["E"])][str(r["K"])] = str(r["V"])
-        except Exception:  # noqa: BLE001 - ask one by one
+        except KBError:  # ask one by one
             return
         self._props_of.update(found)
 
@@ -328,7 +330,7 @@ class KBView:
         for pred in ("on", "in", "held_by", "at"):
             try:
                 rows = self.rows_for(todo, f"{pred}(E, Y)", "E")
-            except Exception:  # noqa: BLE001 - a predicate the KB does not know has no facts
+            except KBError:  # a predicate the KB does not know has no facts
                 rows = []
             for r in rows:
                 found[str(r["E"])].append((pred, str(r["Y"])))
@@ -340,7 +342,7 @@ class KBView:
             try:
                 found = self.collect("E", f"prop(E, {atom_text(key)}, {atom_text(value)})")
                 self._props[k] = {str(e) for e in found}
-            except Exception:  # noqa: BLE001 - a key the KB does not know has no facts
+            except KBError:  # a key the KB does not know has no facts
                 self._props[k] = set()
         return self._props[k]
 
