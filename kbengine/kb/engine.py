@@ -54,6 +54,7 @@ from typing import Any
 from kbengine.errors import (
     KBConsistencyError,
     KBError,
+    KBJournalError,
     KBQueryError,
     KBSyntaxError,
     KBValueError,
@@ -495,7 +496,11 @@ class KnowledgeBase(_Mutations):
             from kbengine.kb.journal import Journal
 
             journal = Journal(Path(journal_dir), fsync=fsync)
-            self._replay(journal.records())
+            try:
+                self._replay(journal.records(), journal.path)
+            except KBError:
+                journal.close()
+                raise
             self._journal = journal
 
     # -- lifecycle -----------------------------------------------------------------------
@@ -524,15 +529,39 @@ class KnowledgeBase(_Mutations):
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
-    def _replay(self, records: Iterator[list[Change]]) -> None:
+    def _replay(self, records: Iterator[list[Change]], path: Path) -> None:
+        """Apply the journal's records (in batches, for speed); a record the KB refuses is
+        named with its file, and the replayed KB must be consistent."""
         batch: list[Change] = []
+        first = 1  # the number of the batch's first record
+        pending: list[list[Change]] = []
         for changes in records:
             batch.extend(changes)
+            pending.append(changes)
             if len(batch) >= 5000:
-                self._apply_unlogged(batch)
-                batch = []
+                self._replay_batch(batch, pending, first, path)
+                first += len(pending)
+                batch, pending = [], []
         if batch:
+            self._replay_batch(batch, pending, first, path)
+        violations = self.violations()
+        if violations:
+            raise KBJournalError(f"{path}: replaying the journal gives an inconsistent KB: "
+                                 + "; ".join(v.message for v in violations[:5])
+                                 + "; the journal is left as it is")
+
+    def _replay_batch(self, batch: list[Change], records: list[list[Change]], first: int,
+                      path: Path) -> None:
+        try:
             self._apply_unlogged(batch)
+        except KBError:
+            for k, changes in enumerate(records):  # find the record the KB refuses
+                try:
+                    self._apply_unlogged(changes)
+                except KBError as exc:
+                    raise KBJournalError(f"{path}: record {first + k} cannot be replayed: "
+                                         f"{exc}; the journal is left as it is") from None
+            raise
 
     def _apply_unlogged(self, changes: Sequence[Change]) -> None:
         result = self._engine.apply(self._module, changes, False)

@@ -5,10 +5,12 @@ A robot resumes where it stopped: every transaction the KB commits is appended t
 the file is fsync'd before :meth:`KnowledgeBase.apply` returns, so a committed
 transaction survives ``kill -9``.  One process at a time writes a journal (a POSIX
 ``lockf`` lock, dropped by the kernel when the process dies); inside one process, keeping
-a single writer per journal directory is the caller's job (close the old KB first).  On open, the records are replayed in order; a torn last
-record (no newline, bad JSON or a CRC mismatch -- the process died while writing it) is
-ignored and cut off, so the next append starts on a clean line.  Damage before the last
-record raises :class:`KBJournalError`.
+a single writer per journal directory is the caller's job (close the old KB first).  On open, the records are replayed in order and the KB
+they give is checked for consistency.  The newline that ends a record is its commit marker:
+what follows the last newline is a torn write (the process died while writing it); it is
+copied aside to ``journal.jsonl.torn-N`` and cut off, so the next append starts on a clean
+line.  Any damaged complete record -- the last one included -- raises
+:class:`KBJournalError` naming the file and the record, and leaves the file untouched.
 
 A record is ``{"seq": N, "changes": [[op, pred, [args...]], ...]}`` with values encoded by
 :func:`kbengine.kb.terms.encode_value` (atoms as JSON strings, Prolog strings as
@@ -20,6 +22,7 @@ from __future__ import annotations
 import fcntl
 import json
 import os
+import shutil
 import zlib
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -44,39 +47,48 @@ def _encode(seq: int, changes: Sequence[Change]) -> bytes:
     return f"{crc:08x} {payload}\n".encode("ascii")
 
 
-def _decode(line: bytes) -> tuple[int, list[Change]] | None:
-    """The record of one complete line, or None when it is damaged."""
+def _decode(line: bytes) -> tuple[int, list[Change]]:
+    """The record of one complete line; raises ValueError saying what is damaged."""
     try:
         text = line.decode("ascii")
         crc_text, payload = text.rstrip("\n").split(" ", 1)
         if int(crc_text, 16) != zlib.crc32(payload.encode("ascii")):
-            return None
+            raise ValueError("its checksum does not match its contents")
         data = json.loads(payload)
         changes = [Change(op, pred, tuple(decode_value(a) for a in args))
                    for op, pred, args in data["changes"]]
         return int(data["seq"]), changes
-    except (ValueError, KeyError, TypeError, UnicodeDecodeError):
-        return None
+    except (KeyError, TypeError, UnicodeDecodeError, RecursionError) as exc:
+        raise ValueError(f"it is not a journal record ({type(exc).__name__})") from None
+    except ValueError as exc:
+        raise ValueError(str(exc) if "checksum" in str(exc) else "it is not a journal record") from None
 
 
 def read_records(path: Path) -> tuple[list[list[Change]], int]:
-    """The valid records of a journal file and the byte length of its valid prefix."""
+    """The records of a journal file and the byte length of its complete part.
+
+    Every complete line (ending in the newline that :meth:`Journal.append` writes last,
+    the commit marker) must be a valid record numbered in order; anything else raises
+    :class:`KBJournalError` naming the file and the record. What follows the last newline
+    is a torn write -- a transaction that never committed -- and is not a record.
+    """
     if not path.exists():
         return [], 0
     data = path.read_bytes()
     records: list[list[Change]] = []
     offset = 0
     lines = data.split(b"\n")
-    for i, raw in enumerate(lines):
-        complete = i < len(lines) - 1
-        if not complete:
-            break  # the part after the last newline: empty, or a torn record
-        decoded = _decode(raw + b"\n")
-        if decoded is None:
-            if i == len(lines) - 2 and not lines[-1]:
-                break  # the last line is damaged: a torn write
-            raise KBJournalError(f"{path}: record {i + 1} is damaged (not the last one)")
-        records.append(decoded[1])
+    for i, raw in enumerate(lines[:-1]):  # the part after the last newline is torn or empty
+        try:
+            seq, changes = _decode(raw + b"\n")
+        except ValueError as exc:
+            raise KBJournalError(f"{path}: record {i + 1} is damaged: {exc}; the journal is "
+                                 "left as it is (restore it, or move it away to start "
+                                 "afresh)") from None
+        if seq != i + 1:
+            raise KBJournalError(f"{path}: record {i + 1} is numbered {seq}: records are "
+                                 "missing, repeated or out of order; the journal is left as it is")
+        records.append(changes)
         offset += len(raw) + 1
     return records, offset
 
@@ -100,8 +112,10 @@ class Journal:
                 self._file = None
                 raise KBJournalError(f"the journal in {directory} is in use by another "
                                      "process") from None
-            if self._file.tell() != valid:
-                self._file.truncate(valid)  # cut a torn last record
+            self.torn: Path | None = None
+            if self._file.tell() != valid:  # a torn last write: keep it aside, then cut it
+                self.torn = _set_aside(self.path)
+                self._file.truncate(valid)
                 self._file.seek(valid)
             if fresh and fsync:
                 _fsync_dir(self.directory)
@@ -152,6 +166,16 @@ class Journal:
         if self._file is not None:
             self._file.close()
             self._file = None
+
+
+def _set_aside(path: Path) -> Path:
+    """Copy the journal as it was found to ``journal.jsonl.torn-N`` (the first free N)."""
+    n = 1
+    while path.with_name(f"{path.name}.torn-{n}").exists():
+        n += 1
+    aside = path.with_name(f"{path.name}.torn-{n}")
+    shutil.copyfile(path, aside)
+    return aside
 
 
 def _fsync_dir(directory: Path) -> None:

@@ -44,15 +44,17 @@ def test_rolled_back_transactions_are_not_journalled(tmp_path):
     assert len(lines) == 1
 
 
-@pytest.mark.parametrize("tail", [b"3f00ec2f {\"seq\":2,\"chan", b"deadbeef {}\n", b"zz"])
-def test_a_torn_last_record_is_ignored_and_cut(tmp_path, tail):
+@pytest.mark.parametrize("tail", [b"3f00ec2f {\"seq\":2,\"chan", b"zz"])
+def test_a_torn_last_record_is_set_aside_and_cut(tmp_path, tail):
     kb = KnowledgeBase(tmp_path)
     kb.add_instance("a", "object")
     kb.close()
     with open(tmp_path / JOURNAL_FILE, "ab") as f:
         f.write(tail)
+    original = (tmp_path / JOURNAL_FILE).read_bytes()
     kb = KnowledgeBase(tmp_path)
     assert kb.instances() == ["a"]
+    assert (tmp_path / f"{JOURNAL_FILE}.torn-1").read_bytes() == original  # kept aside
     kb.add_instance("b", "object")
     kb.close()
     kb = KnowledgeBase(tmp_path)
@@ -152,3 +154,56 @@ def test_one_writing_process_per_journal(tmp_path):
     out = subprocess.run([sys.executable, "-c", probe, str(tmp_path)], capture_output=True,
                          text=True, timeout=60).stdout
     assert out == ""
+
+
+def _two_records(tmp_path):
+    kb = KnowledgeBase(tmp_path)
+    kb.add_instance("a", "object")
+    kb.add_instance("b", "object")
+    kb.close()
+    return tmp_path / JOURNAL_FILE
+
+
+@pytest.mark.parametrize("damage", ["bit flip in the last record", "cut inside a record",
+                                    "records swapped"])
+def test_a_damaged_journal_is_refused_with_the_record_named_and_left_as_it_is(tmp_path, damage):
+    path = _two_records(tmp_path)
+    data = path.read_bytes()
+    lines = data.split(b"\n")
+    if damage == "bit flip in the last record":
+        last = bytearray(lines[1])
+        last[20] ^= 0x01
+        data = lines[0] + b"\n" + bytes(last) + b"\n"
+        record = "record 2"
+    elif damage == "cut inside a record":  # the first record loses its end, the second stays
+        data = lines[0][:30] + b"\n" + lines[1] + b"\n"
+        record = "record 1"
+    else:
+        data = lines[1] + b"\n" + lines[0] + b"\n"
+        record = "record 1"
+    path.write_bytes(data)
+    with pytest.raises(KBJournalError, match=f"{path}: {record}"):
+        KnowledgeBase(tmp_path)
+    assert path.read_bytes() == data  # never truncated on disk
+
+
+def test_replay_rechecks_consistency(tmp_path):
+    from kbengine.kb.journal import Journal
+
+    journal = Journal(tmp_path)  # well-formed records that make a contradiction
+    journal.append([Change.tell("instance_of", "ada", "person")])
+    journal.append([Change.tell("instance_of", "ada", "robot")])
+    journal.close()
+    with pytest.raises(KBJournalError, match="inconsistent KB: ada cannot be both"):
+        KnowledgeBase(tmp_path)
+
+
+def test_a_record_the_kb_refuses_is_named(tmp_path):
+    from kbengine.kb.journal import Journal
+
+    journal = Journal(tmp_path)
+    journal.append([Change.tell("instance_of", "a", "object")])
+    journal.append([Change.tell("no_such_predicate", "a", "b", "c")])
+    journal.close()
+    with pytest.raises(KBJournalError, match=r"record 2 cannot be replayed"):
+        KnowledgeBase(tmp_path)
