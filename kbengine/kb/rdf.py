@@ -7,16 +7,23 @@ comes back through :func:`import_rdf` as one checked transaction.
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from kbengine.errors import KBConsistencyError, KBError, KBInputError
-from kbengine.kb.terms import Term, change_of
+from kbengine.kb.terms import Change, Term, change_of, is_name
 
 if TYPE_CHECKING:
     from kbengine.kb.engine import KnowledgeBase, TransactionResult
 
-__all__ = ["FORMATS", "export_rdf", "format_of", "import_rdf"]
+__all__ = ["FORMATS", "MAX_IMPORT_BYTES", "export_rdf", "format_of", "import_rdf"]
+
+#: The largest RDF file ``import_rdf`` reads.
+MAX_IMPORT_BYTES = 50_000_000
+_NAMED_ARGS = {"lexical_reference": (1,), "prop": (0, 1)}
+"""Predicates whose arguments are not all names: the positions that must be."""
 
 #: The formats and their usual file extensions.
 FORMATS = {"turtle": (".ttl",), "rdfxml": (".rdf", ".owl", ".xml")}
@@ -46,16 +53,27 @@ def export_rdf(kb: KnowledgeBase, path: Path | str, format: str = "turtle") -> N
 def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None) -> TransactionResult:
     """Read ``path`` (Turtle or RDF/XML) into ``kb`` in one checked transaction.
 
-    Raises :class:`KBInputError` when the file is missing or unreadable and
-    :class:`KBConsistencyError` when its facts contradict each other or the KB.
+    Raises :class:`KBInputError` when the file is missing, unreadable, too large
+    (:data:`MAX_IMPORT_BYTES`), declares XML entities (an entity-expansion bomb is refused
+    before any parser sees it) or holds facts a scenario file could not state (names
+    outside ``[a-z][a-z0-9_]*``, non-finite numbers) -- listing them; nothing is imported
+    then. Raises :class:`KBConsistencyError` when its facts contradict each other or the KB.
     """
     path = Path(path)
     if not path.is_file():
         raise KBInputError(f"{path}: no such file")
-    result = kb._call("kb_import_rdf", str(path), format_of(path, format))
+    fmt = format_of(path, format)
+    _check_file(path, fmt)
+    try:
+        result = kb._call("kb_import_rdf", str(path), fmt)
+    except ValueError as exc:  # a literal Python cannot hold (a 10,000-digit integer)
+        raise KBInputError(f"{path}: cannot read RDF: {exc}") from None
     if result.name == "error":
         raise KBInputError(f"{path}: cannot read RDF: {result.args[1]}")
-    changes = [change_of(t) for t in result.args[0]]
+    changes, skipped = _acceptable([change_of(t) for t in result.args[0]])
+    if skipped:
+        shown = "; ".join(skipped[:10]) + (f"; and {len(skipped) - 10} more" if len(skipped) > 10 else "")
+        raise KBInputError(f"{path}: {len(skipped)} fact(s) cannot be taken: {shown}")
     try:
         outcome = kb.apply(changes)
     except KBInputError:
@@ -65,3 +83,39 @@ def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None) -
     if not outcome.committed:
         raise KBConsistencyError(list(outcome.violations))
     return outcome
+
+
+def _check_file(path: Path, fmt: str) -> None:
+    size = path.stat().st_size
+    if size > MAX_IMPORT_BYTES:
+        raise KBInputError(f"{path}: {size} bytes, more than the {MAX_IMPORT_BYTES} an import reads")
+    with path.open("rb") as f:
+        head = f.read(min(size, MAX_IMPORT_BYTES))
+    declared = re.findall(rb"<!ENTITY\s+(%\s*)?([^\s]+)\s+(SYSTEM|PUBLIC|\"[^\"]*\"|'[^']*')",
+                          head, re.IGNORECASE)
+    if len(declared) != len(re.findall(rb"<!ENTITY", head, re.IGNORECASE)) or any(
+            kind.upper() in (b"SYSTEM", b"PUBLIC") or b"&" in kind or b"%" in kind
+            or len(kind) > 2048 or percent for percent, _, kind in declared) or len(declared) > 64:
+        raise KBInputError(f"{path}: declares XML entities an import does not take -- only "
+                           "up to 64 plain abbreviations (no entity inside an entity, no "
+                           "external or parameter entity), so that no expansion bomb runs")
+
+
+def _acceptable(changes: list[Change]) -> tuple[list[Change], list[str]]:
+    """The changes a scenario file could also state, and a description of each other one."""
+    ok: list[Change] = []
+    skipped: list[str] = []
+    for change in changes:
+        positions = _NAMED_ARGS.get(change.pred, range(len(change.args)))
+        if change.pred in ("pose", "extent"):
+            positions = (0,)
+        bad = [change.args[i] for i in positions if i < len(change.args)
+               and not is_name(change.args[i])]
+        numbers = [a for a in change.args if isinstance(a, float) and not math.isfinite(a)]
+        if bad or numbers or not is_name(change.pred):
+            what = ", ".join(repr(b) for b in bad + numbers) or repr(change.pred)
+            skipped.append(f"{change.pred}({', '.join(map(repr, change.args))}): {what} "
+                           "is not a name [a-z][a-z0-9_]* or a finite number")
+        else:
+            ok.append(change)
+    return ok, skipped
