@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from kbengine.errors import ScenarioError
+from kbengine.language.limits import utterance_problem
 
 __all__ = [
     "ACTION_KEYS",
@@ -47,9 +48,6 @@ MAX_STEP_SECONDS = 3600.0
 """Simulated seconds of one ``wait`` step (and of ``max_time``, ``change.after``)."""
 MAX_RUN_SECONDS = 36000.0
 """Simulated seconds of all the ``wait`` steps of one scenario together."""
-MAX_UTTERANCE_CHARS = 500
-MAX_UTTERANCE_WORDS = 60
-"""An utterance past either bound is refused (the parser's work grows with its length)."""
 MAX_TERM_DEPTH = 32
 """Bracket nesting of a fact or a goal (``f(g(h(...)))``, lists) in Prolog syntax."""
 
@@ -426,10 +424,9 @@ def _check_steps(c: _Checker, steps: Any, names: set[str], people: set[str]) -> 
             if not isinstance(value, str) or not value.strip():
                 c.problem(path + (kind,), f"{value!r} is not a sentence", "a non-empty string")
                 ok = False
-            elif len(value) > MAX_UTTERANCE_CHARS or len(value.split()) > MAX_UTTERANCE_WORDS:
-                c.problem(path + (kind,), f"an utterance of {len(value)} characters, "
-                          f"{len(value.split())} words",
-                          f"at most {MAX_UTTERANCE_CHARS} characters and {MAX_UTTERANCE_WORDS} words")
+            elif utterance_problem(value):
+                c.problem(path + (kind,), str(utterance_problem(value)),
+                          "a shorter sentence: the parser's work grows with its length")
                 ok = False
         elif kind == "observe":
             if value is not True:

@@ -65,3 +65,15 @@ def test_bad_input_exits_2_with_one_message(capsys, tmp_path):
     assert main(["ground", str(tmp_path / "missing.toml"), "follow me"]) == 2
     assert main(["ground", SANDY, "follow me", "--by", "nobody"]) == 2
     assert main(["plan", str(tmp_path / "missing.toml"), "follow me"]) == 2
+
+
+def test_an_utterance_past_the_parser_bounds_is_refused_not_left_running(capsys) -> None:
+    from kbengine.app.cli import main
+    from kbengine.language.limits import MAX_UTTERANCE_WORDS
+
+    chain = "bring me the box" + " on the box" * 19  # 61 words: minutes of chart parsing
+    assert len(chain.split()) > MAX_UTTERANCE_WORDS
+    for command in (["parse", chain], ["ground", "scenarios/spatial.toml", chain],
+                    ["plan", "scenarios/spatial.toml", chain]):
+        assert main(command) == 2
+        assert "UTTERANCE: an utterance of 61 words" in capsys.readouterr().err

@@ -10,8 +10,12 @@ from pathlib import Path
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from kbengine.agent.robot import Robot
+    from kbengine.language.limits import utterance_problem
     from kbengine.scenario.format import load_scenario
 
+    if utterance_problem(args.utterance):
+        print(f"sandy plan: UTTERANCE: {utterance_problem(args.utterance)}", file=sys.stderr)
+        return 2
     scenario = load_scenario(args.scenario)  # ScenarioError -> exit 2 in kbengine.app.cli
     speaker = args.by or scenario.first_person
     if args.by and args.by not in scenario.entity_names():

@@ -49,9 +49,21 @@ def scenario_robot(path: str | Path) -> Any:
 
 
 # --------------------------------------------------------------------------- handlers
+def _too_long(command: str, utterance: str) -> bool:
+    from kbengine.language.limits import utterance_problem
+
+    problem = utterance_problem(utterance)
+    if problem:
+        print(f"sandy {command}: UTTERANCE: {problem}", file=sys.stderr)
+    return problem is not None
+
+
 def _parse_cmd(args: argparse.Namespace) -> int:
     from kbengine.language.lexicon import Lexicon
     from kbengine.language.parser import parse
+
+    if _too_long("parse", args.utterance):
+        return 2
 
     if args.scenario:
         try:
@@ -119,6 +131,8 @@ def _ground_cmd(args: argparse.Namespace) -> int:
     from kbengine.language.lexicon import Lexicon
     from kbengine.language.parser import parse
 
+    if _too_long("ground", args.utterance):
+        return 2
     try:
         robot = scenario_robot(args.scenario)
     except KBError as exc:
