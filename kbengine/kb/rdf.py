@@ -50,14 +50,16 @@ def export_rdf(kb: KnowledgeBase, path: Path | str, format: str = "turtle") -> N
         raise KBInputError(f"{path}: cannot write RDF: {result.args[1]}")
 
 
-def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None) -> TransactionResult:
+def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None, *,
+               names: bool = False) -> TransactionResult:
     """Read ``path`` (Turtle or RDF/XML) into ``kb`` in one checked transaction.
 
     Raises :class:`KBInputError` when the file is missing, unreadable, too large
-    (:data:`MAX_IMPORT_BYTES`), declares XML entities (an entity-expansion bomb is refused
-    before any parser sees it) or holds facts a scenario file could not state (names
-    outside ``[a-z][a-z0-9_]*``, non-finite numbers) -- listing them; nothing is imported
-    then. Raises :class:`KBConsistencyError` when its facts contradict each other or the KB.
+    (:data:`MAX_IMPORT_BYTES`) or declares XML entities (an entity-expansion bomb is refused
+    before any parser sees it), and, with ``names`` (what ``sandy kb import`` asks), when
+    it holds facts a scenario file could not state (names outside ``[a-z][a-z0-9_]*``,
+    non-finite numbers) -- listing them; nothing is imported then. Without ``names`` any
+    name the KB can store round-trips exactly. Raises :class:`KBConsistencyError` when its facts contradict each other or the KB.
     """
     path = Path(path)
     if not path.is_file():
@@ -70,7 +72,10 @@ def import_rdf(kb: KnowledgeBase, path: Path | str, format: str | None = None) -
         raise KBInputError(f"{path}: cannot read RDF: {exc}") from None
     if result.name == "error":
         raise KBInputError(f"{path}: cannot read RDF: {result.args[1]}")
-    changes, skipped = _acceptable([change_of(t) for t in result.args[0]])
+    changes = [change_of(t) for t in result.args[0]]
+    skipped: list[str] = []
+    if names:
+        changes, skipped = _acceptable(changes)
     if skipped:
         shown = "; ".join(skipped[:10]) + (f"; and {len(skipped) - 10} more" if len(skipped) > 10 else "")
         raise KBInputError(f"{path}: {len(skipped)} fact(s) cannot be taken: {shown}")

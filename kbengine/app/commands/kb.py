@@ -61,7 +61,7 @@ def import_command(args: argparse.Namespace) -> int:
 
     try:
         with KnowledgeBase(args.into) as kb:
-            result = import_rdf(kb, args.file, args.format)
+            result = import_rdf(kb, args.file, args.format, names=True)
             summary = {"file": str(args.file), "into": str(args.into),
                        "changes": len(result.changes), "instances": len(kb.instances())}
     except KBError as exc:
