@@ -43,6 +43,7 @@ COMMANDS = (
     Command("demo", _ROBOT,
             "play the bundled Sandy scenario (thesis 1.1) with a narrated transcript"),
     Command("run", _ROBOT, "play scenario files and check their expectations"),
+    Command("scenarios", _ROBOT, "list the bundled scenarios (names for run and repl)"),
     Command("repl", _ROBOT, "the interactive console"),
     Command("parse", _UNDERSTAND, "parse an utterance into frames"),
     Command("ground", _UNDERSTAND, "parse and ground an utterance in a scenario"),

@@ -18,13 +18,14 @@ def _narrator(quiet: bool):
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from kbengine.scenario.bundled import resolve_scenario
     from kbengine.scenario.format import MAX_SEED, load_scenario
 
     scenarios = []
     problems: list[str] = []
     for path in args.scenarios:  # an invalid file is never half-run: validate all first
         try:
-            scenarios.append(load_scenario(path))
+            scenarios.append(load_scenario(resolve_scenario(path)))
         except ScenarioError as exc:
             problems += exc.problems
     if args.seed is not None:
@@ -65,23 +66,48 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 def cmd_repl(args: argparse.Namespace) -> int:
     from kbengine.app.repl import run_repl
+    from kbengine.scenario.bundled import resolve_scenario
 
-    return run_repl(args.target, kb_dir=Path(args.kb_dir) if args.kb_dir else None)
+    target = resolve_scenario(args.target) if args.target else None
+    return run_repl(target, kb_dir=Path(args.kb_dir) if args.kb_dir else None)
+
+
+def cmd_scenarios(args: argparse.Namespace) -> int:
+    from kbengine.scenario.bundled import bundled_names, bundled_scenario
+    from kbengine.scenario.format import load_scenario
+
+    rows = []
+    for name in bundled_names():
+        scenario = load_scenario(bundled_scenario(f"{name}.toml"))
+        rows.append({"name": name, "title": scenario.name, "steps": len(scenario.steps),
+                     "path": str(scenario.path)})
+    if args.json:
+        print(json.dumps({"scenarios": rows}, indent=2))
+    else:
+        width = max(len(r["name"]) for r in rows)
+        for r in rows:
+            print(f"{r['name']:<{width}}  {r['title']} ({r['steps']} steps)")
+    return 0
 
 
 def register(sub) -> None:
-    """Add ``demo``, ``run`` and ``repl`` to the ``sandy`` parser."""
+    """Add ``demo``, ``run``, ``scenarios`` and ``repl`` to the ``sandy`` parser."""
     p = sub.add_parser("demo", help="play the bundled Sandy scenario (thesis 1.1) with a narrated transcript")
     p.add_argument("--out", default="demo-out", help="folder for world.png, PDDL, PNML/DOT/PNG, trace.jsonl")
     p.set_defaults(func=cmd_demo)
     p = sub.add_parser("run", help="play scenario files and check their expectations")
-    p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="scenario TOML files")
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO",
+                   help="scenario TOML files or bundled scenario names (sandy scenarios)")
     p.add_argument("--json", action="store_true", help="print one JSON document on stdout")
     p.add_argument("--out", help="write trace.jsonl, world.png and events.jsonl (several scenarios: DIR/NAME/)")
     p.add_argument("-q", "--quiet", action="store_true", help="no narration on stderr")
     p.add_argument("--seed", type=int, help="play with this seed instead of each file's own")
     p.set_defaults(func=cmd_run)
+    p = sub.add_parser("scenarios", help="list the bundled scenarios (names for run and repl)")
+    p.add_argument("--json", action="store_true", help="print one JSON document on stdout")
+    p.set_defaults(func=cmd_scenarios)
     p = sub.add_parser("repl", help="the interactive console")
-    p.add_argument("target", nargs="?", help="a scenario or world file to start from")
+    p.add_argument("target", nargs="?",
+                   help="a scenario or world file, or a bundled scenario's name, to start from")
     p.add_argument("--kb-dir", help="where the KB persists between sessions (default ~/.sandy/kb)")
     p.set_defaults(func=cmd_repl)
