@@ -61,7 +61,7 @@ EXPECT_KEYS = ("status", "says", "grounded", "plan", "kb", "kb_not", "world", "w
 
 
 class CommandStatus(enum.StrEnum):
-    """How a step of the robot ended (spec/scenario.md ``status``; ``sandy run --json``)."""
+    """How a step of the robot ended (docs/scenario.md ``status``; ``sandy run --json``)."""
 
     DONE = "done"
     """The command's goal was reached (or the step needed no goal: a wait, a change)."""
