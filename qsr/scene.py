@@ -87,11 +87,21 @@ def parse_scene(data: Any, source: str = "<json>") -> tuple[ObjectArrays, dict[s
     return objs, dict(options)
 
 
+MAX_SCENE_BYTES = 50_000_000
+"""The largest scene file :func:`load_scene` reads."""
+
+
 def load_scene(path: str | Path) -> tuple[ObjectArrays, dict[str, Any]]:
     """Read and validate a scene JSON file."""
     p = Path(path)
     try:
+        if p.exists() and not p.is_file():
+            raise QSRInputError(f"{p}: not a regular file (a scene JSON file)")
+        if p.stat().st_size > MAX_SCENE_BYTES:
+            raise QSRInputError(f"{p}: larger than {MAX_SCENE_BYTES} bytes")
         data = json.loads(p.read_text(encoding="utf-8"))
+    except RecursionError:
+        raise QSRInputError(f"{p}: JSON nested too deeply") from None
     except OSError as exc:
         raise QSRInputError(f"{p}: cannot read ({exc.strerror or exc})") from None
     except json.JSONDecodeError as exc:

@@ -47,6 +47,7 @@ from __future__ import annotations
 import enum
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -235,6 +236,7 @@ def _read_pnm(raw: bytes, where: str) -> np.ndarray:
         raise KBInputError(f"{where}: bad PNM header {tokens!r}") from None
     if width <= 0 or height <= 0 or not 0 < maxval < 65536:
         raise KBInputError(f"{where}: bad PNM size or maxval ({width}x{height}, {maxval})")
+    _check_pixels(width, height, where)
     count = width * height * channels
     if magic in (b"P5", b"P6"):
         dtype = np.dtype(">u2") if maxval > 255 else np.dtype(np.uint8)
@@ -259,6 +261,18 @@ def _read_pnm(raw: bytes, where: str) -> np.ndarray:
     return values.astype(np.uint8).reshape(height, width, channels)
 
 
+MAX_MAP_PIXELS = 25_000_000
+"""The most pixels a map image may have (5000 x 5000); checked before decoding."""
+MAX_MAP_FILE_BYTES = 200_000_000
+MAX_MAP_YAML_BYTES = 65_536
+
+
+def _check_pixels(width: int, height: int, where: str) -> None:
+    if width * height > MAX_MAP_PIXELS:
+        raise KBInputError(f"{where}: {width} x {height} pixels, more than the "
+                           f"{MAX_MAP_PIXELS} a map may have")
+
+
 def read_image(path: Path) -> tuple[np.ndarray, bool]:
     """The pixels ``(rows, cols, channels)`` uint8 of an image and whether the last channel is alpha.
 
@@ -266,6 +280,10 @@ def read_image(path: Path) -> tuple[np.ndarray, bool]:
     """
     where = str(path)
     try:
+        if Path(path).exists() and not Path(path).is_file():
+            raise KBInputError(f"{where}: not a regular file (an image file)")
+        if Path(path).stat().st_size > MAX_MAP_FILE_BYTES:
+            raise KBInputError(f"{where}: larger than {MAX_MAP_FILE_BYTES} bytes")
         raw = Path(path).read_bytes()
     except OSError as exc:
         raise KBInputError(f"{where}: cannot read image ({exc.strerror or exc})") from None
@@ -275,6 +293,7 @@ def read_image(path: Path) -> tuple[np.ndarray, bool]:
 
     try:
         with Image.open(path) as img:
+            _check_pixels(img.width, img.height, where)  # from the header, before decoding
             img.load()
             mode = img.mode
             if mode in ("L", "RGB", "RGBA"):
@@ -292,7 +311,7 @@ def read_image(path: Path) -> tuple[np.ndarray, bool]:
             else:
                 conv = img.convert("RGB")
             arr = np.asarray(conv, dtype=np.uint8)
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
+    except (UnidentifiedImageError, OSError, ValueError, Image.DecompressionBombError) as exc:
         raise KBInputError(f"{where}: unreadable image ({exc})") from None
     if arr.ndim == 2:
         arr = arr[..., None]
@@ -398,9 +417,16 @@ def read_map_yaml(path: str | os.PathLike[str]) -> MapFile:
     yaml_path = Path(path)
     where = str(yaml_path)
     try:
+        if yaml_path.exists() and not yaml_path.is_file():
+            raise KBInputError(f"{where}: not a regular file (a map YAML file)")
+        if yaml_path.stat().st_size > MAX_MAP_YAML_BYTES:
+            raise KBInputError(f"{where}: larger than {MAX_MAP_YAML_BYTES} bytes (a map YAML "
+                               "file is a few lines)")
         text = yaml_path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise KBInputError(f"{where}: cannot read map file ({exc})") from None
+    if re.search(r"(^|[\s\[{,:-])[&*][^\s,\]}]", text):  # anchors/aliases: a "billion laughs"
+        raise KBInputError(f"{where}: YAML anchors and aliases are not taken in a map file")
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:
