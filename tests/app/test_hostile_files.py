@@ -50,3 +50,10 @@ def test_hostile_input_exits_2_with_a_message(command, make, message, tmp_path, 
     assert main([*command, str(path)]) == 2
     err = capsys.readouterr().err
     assert message in err and str(path) in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("size", ["1e-9", "nan", "-1"])
+def test_a_grid_cell_below_the_map_resolution_is_refused(size, capsys) -> None:
+    floor = Path(__file__).resolve().parents[1] / "semantic_map" / "data" / "floor.yaml"
+    assert main(["map", "abstract", str(floor), "--method", "grid", "--cell-size", size]) == 2
+    assert "--cell-size" in capsys.readouterr().err

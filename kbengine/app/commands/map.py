@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import json
 import sys
 import time
@@ -45,8 +46,15 @@ def _abstract(args: argparse.Namespace) -> int:
     for key in ("cell_size", "max_cell", "min_cell", "min_wall"):
         value = getattr(args, key)
         if value is not None:
+            flag = f"--{key.replace('_', '-')}"
             if key not in ap.APPROXIMATIONS[args.method].parameters:
-                raise KBInputError(f"--{key.replace('_', '-')} does not apply to --method {args.method}")
+                raise KBInputError(f"{flag} does not apply to --method {args.method}")
+            if not math.isfinite(value) or value < 0:
+                raise KBInputError(f"{flag}: {value!r} is not a size (a finite number of metres)")
+            if key != "min_wall" and value < metric.resolution:
+                # a cell smaller than a map cell would only multiply the work (and memory)
+                raise KBInputError(f"{flag}: {value:g} m is smaller than the map's cells "
+                                   f"({metric.resolution:g} m)")
             params[key] = value
     start = time.perf_counter()
     abstraction = ap.build(args.method, metric, **params)
