@@ -515,7 +515,13 @@ def _check_change(c: _Checker, value: Any, path: tuple[Any, ...], names: set[str
 def _check_expect(c: _Checker, expect: Mapping[str, Any], path: tuple[Any, ...]) -> bool:
     before = len(c.problems)
     c.unknown_keys(expect, EXPECT_KEYS, path)
-    if "status" in expect and expect["status"] not in STEP_STATUSES:
+    status = expect.get("status")
+    if isinstance(status, list) and status and all(isinstance(x, str) for x in status):
+        for one in status:  # one of several outcomes (a noisy sensor may make either happen)
+            if one not in STEP_STATUSES:
+                c.problem(path + ("status",), f"{one!r} is not a status",
+                          "one of " + ", ".join(STEP_STATUSES))
+    elif "status" in expect and (not isinstance(status, str) or status not in STEP_STATUSES):
         c.problem(path + ("status",), f"{expect['status']!r} is not a status", "one of " + ", ".join(STEP_STATUSES))
     if "says" in expect and not isinstance(expect["says"], str):
         c.problem(path + ("says",), "not a string", "a text the reply contains")

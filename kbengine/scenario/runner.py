@@ -64,8 +64,11 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
     """The expectations of ``step`` that do not hold, each said in words."""
     expect: Mapping[str, Any] = step.expect
     unmet: list[str] = []
-    if "status" in expect and outcome.status != expect["status"]:
-        unmet.append(f"status is {str(outcome.status)!r}, expected {expect['status']!r}")
+    allowed = expect.get("status")
+    allowed = [allowed] if isinstance(allowed, str) else allowed
+    if allowed is not None and str(outcome.status) not in allowed:
+        unmet.append(f"status is {str(outcome.status)!r}, expected "
+                     + " or ".join(repr(a) for a in allowed))
     if "says" in expect and str(expect["says"]).lower() not in outcome.reply.lower():
         unmet.append(f"reply {outcome.reply!r} does not contain {expect['says']!r}")
     for role, entity in dict(expect.get("grounded", {})).items():

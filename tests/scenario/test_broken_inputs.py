@@ -107,7 +107,9 @@ EXPECTED = {
     "point_nan": "steps[0].point", "heading_huge": "world.entities[0].heading",
     "max_time_inf": "steps[0].expect.max_time", "grounded_nonname": "steps[0].expect.grounded",
     "contradiction": "ada cannot be both",
+    "status_list_bogus": "'bogus' is not a status",
 }
+CASES["status_list_bogus"] = base(steps=STEP + '[steps.expect]\nstatus = ["done", "bogus"]\n')
 CASES["contradiction"] = base(know=KNOW + 'facts = ["instance_of(ada, mug)"]\n')
 CASES.pop("expect_kbnot_typo")  # reads and is allowed: the runner evaluates kb_not strictly
 
@@ -178,3 +180,14 @@ def test_in_a_subprocess_no_traceback_and_no_crash(tmp_path: Path) -> None:
         done = subprocess.run([sys.executable, "-m", "kbengine", "run", str(bad)],
                               capture_output=True, text=True, timeout=120, check=False)
         assert done.returncode == 2 and "Traceback" not in done.stderr, (case, done.stderr[-500:])
+
+
+def test_a_status_list_holds_when_any_of_its_statuses_does(tmp_path: Path) -> None:
+    from kbengine.scenario.runner import run_scenario
+
+    path = tmp_path / "s.toml"
+    path.write_text(base(steps='\n[[steps]]\nwait = 0.5\n[steps.expect]\nstatus = ["failed", "done"]\n'
+                          '\n[[steps]]\nwait = 0.5\n[steps.expect]\nstatus = ["failed", "asked"]\n'))
+    report = run_scenario(load_scenario(path))
+    assert [bool(s.unmet) for s in report.steps] == [False, True]
+    assert "expected 'failed' or 'asked'" in report.steps[1].unmet[0]
