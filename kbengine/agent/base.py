@@ -73,6 +73,7 @@ class RobotBase:
     alias: dict[str, str]
     plans: list[list[str]]
     last_net: pnp.PetriNetPlan | None
+    nets: list[pnp.PetriNetPlan]
     last_snapshot: planner.Snapshot | None
     last_goals: list[tuple[str, ...]]
     last_grounding: GroundingResult | None

@@ -99,6 +99,7 @@ class Execution(RobotBase):
                              planner=result.planner)
             net = pnp.compile_plan(plan_strings, pnp.default_rules())
             self.last_net = net
+            self.nets.append(net)  # every plan of the run is drawn, the replans too
             outcome, failure = self._run_net(net, speaker, deadline)
             if outcome == "goal":
                 current = [tuple(self.alias.get(a, a) for a in g) for g in goals]

@@ -83,6 +83,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
         self.last_net = None
+        self.nets: list[pnp.PetriNetPlan] = []
         self.last_snapshot = None
         self.last_goals: list[tuple[str, ...]] = []
         self.last_grounding = None
@@ -190,11 +191,13 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         return build_snapshot(self.beliefs, near=lambda n: world_holds(self.world, ("near", "robot", n)))
 
     def believed_positions(self) -> dict[str, tuple[float, float]]:
-        """Where the robot believes each thing of its map is (its geometry's centre)."""
-        return {name: region.centre for name, region in self.geometry.items()}
+        """Where the robot believes each thing of its map is (its geometry's centre); its
+        own pose it knows (the world's odometry), so its stale map entry is left out."""
+        return {name: region.centre for name, region in self.geometry.items() if name != "robot"}
 
     def write_artifacts(self, out: Path) -> list[Path]:
-        """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""
+        """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG) and, when
+        the run planned more than once, every plan as ``plan-K.png``."""
         out.mkdir(parents=True, exist_ok=True)
         written = []
         sim2d.render_png(self.world, out / "world.png", beliefs=self.believed_positions())
@@ -208,6 +211,9 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             try:
                 pnp.render_png(self.last_net, out / "plan.png")
                 written.append(out / "plan.png")
+                if len(self.nets) > 1:  # the replans too: plan-1.png is the first plan
+                    for k, net in enumerate(self.nets, start=1):
+                        written.append(pnp.render_png(net, out / f"plan-{k}.png"))
             except pnp.PNPRenderError as exc:  # graphviz missing: the DOT file is still there
                 self.narrate(f"(could not render plan.png: {exc})")
         return written
