@@ -137,8 +137,9 @@ def _run(argv: list[str]) -> int:
     try:
         return int(args.func(args) or 0)
     except KBError as exc:
-        print(f"sandy: error: {exc}", file=sys.stderr)
-        return 2
+        from kbengine.app.commands import fail
+
+        return fail(args, "sandy: error", str(exc), getattr(exc, "problems", None))
     except KeyboardInterrupt:
         print("sandy: interrupted", file=sys.stderr)
         return 130

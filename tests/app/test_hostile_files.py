@@ -57,3 +57,19 @@ def test_a_grid_cell_below_the_map_resolution_is_refused(size, capsys) -> None:
     floor = Path(__file__).resolve().parents[1] / "semantic_map" / "data" / "floor.yaml"
     assert main(["map", "abstract", str(floor), "--method", "grid", "--cell-size", size]) == 2
     assert "--cell-size" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [
+    ["qsr", "/dev/zero", "--json"],
+    ["pnp", "check", "/dev/null", "--json"],
+    ["kb", "import", "/nonexistent.ttl", "--into", "KB", "--json"],
+    ["plan", "/nonexistent.toml", "go to the platform", "--json"],
+    ["ground", "/nonexistent.toml", "go to the platform", "--json"],
+])
+def test_json_is_a_json_document_for_errors_too(command, tmp_path, capsys, monkeypatch) -> None:
+    import json
+
+    monkeypatch.chdir(tmp_path)
+    assert main(command) == 2
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["error"] == "invalid input" and doc["problems"]

@@ -113,7 +113,8 @@ def test_bad_scene_input_exits_2_with_one_message(capsys, tmp_path, content, arg
     path = tmp_path / "scene.json"
     path.write_text(content)
     code, out, err = _run(capsys, str(path), *argv)
-    assert code == 2 and out == ""
+    # --json prints a JSON document, errors included (docs/cli.md); otherwise stdout is empty
+    assert code == 2 and (json.loads(out)["error"] if "--json" in argv else out == "")
     assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
+from kbengine.app.commands import fail
 from kbengine.errors import KBError
 from kbengine.kb.rdf import export_rdf, import_rdf
 
@@ -49,8 +49,7 @@ def export_command(args: argparse.Namespace) -> int:
                    "facts": len(kb.facts())}
         kb.close()
     except KBError as exc:
-        print(f"sandy kb export: {exc}", file=sys.stderr)
-        return 2
+        return fail(args, "sandy kb export", str(exc))
     _report(args, summary, f"wrote {summary['facts']} facts to {args.output}")
     return 0
 
@@ -65,8 +64,7 @@ def import_command(args: argparse.Namespace) -> int:
             summary = {"file": str(args.file), "into": str(args.into),
                        "changes": len(result.changes), "instances": len(kb.instances())}
     except KBError as exc:
-        print(f"sandy kb import: {exc}", file=sys.stderr)
-        return 2
+        return fail(args, "sandy kb import", str(exc))
     _report(args, summary, f"imported {summary['changes']} new facts into {args.into}")
     return 0
 

@@ -10,17 +10,16 @@ from pathlib import Path
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from kbengine.agent.robot import Robot
+    from kbengine.app.commands import fail
     from kbengine.language.limits import utterance_problem
     from kbengine.scenario.format import load_scenario
 
     if utterance_problem(args.utterance):
-        print(f"sandy plan: UTTERANCE: {utterance_problem(args.utterance)}", file=sys.stderr)
-        return 2
+        return fail(args, "sandy plan", f"UTTERANCE: {utterance_problem(args.utterance)}")
     scenario = load_scenario(args.scenario)  # ScenarioError -> exit 2 in kbengine.app.cli
     speaker = args.by or scenario.first_person
     if args.by and args.by not in scenario.entity_names():
-        print(f"sandy plan: --by {args.by!r} is not a person of the scenario", file=sys.stderr)
-        return 2
+        return fail(args, "sandy plan", f"--by {args.by!r} is not a person of the scenario")
     robot = Robot(scenario, affordances=False)
     out = robot.plan_only(args.utterance, speaker=speaker)
     grounding = out["grounding"]

@@ -11,6 +11,7 @@ import json
 import sys
 from pathlib import Path
 
+from kbengine.app.commands import fail
 from planner.pnp import (
     Executor,
     PNPError,
@@ -80,8 +81,7 @@ def _guard(handler):
         try:
             return handler(args)
         except PNPError as exc:
-            print(f"sandy pnp: error: {exc}", file=sys.stderr)
-            return 2
+            return fail(args, "sandy pnp: error", str(exc))
 
     return wrapped
 

@@ -8,6 +8,8 @@ import argparse
 import json
 import sys
 
+from kbengine.app.commands import fail
+
 _DESCRIPTION = """\
 Qualitative spatial relations between boxes (thesis 3.1.2, 6.2.1).
 
@@ -62,7 +64,7 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _fail(message: str) -> int:
+def _fail(message: str) -> int:  # usage errors (no --json document is wanted yet)
     print(f"sandy qsr: error: {message}", file=sys.stderr)
     return 2
 
@@ -107,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
             options["argd"] = dict(zip(bands.names, bands.thresholds))
         doc = scene_relations(objs, calculi, options)
     except QSRError as exc:
-        return _fail(str(exc))
+        return fail(args, "sandy qsr: error", str(exc))
     if args.json:
         print(json.dumps(doc))
         return 0

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
+from kbengine.app.commands import fail
 from kbengine.errors import KBError
 
 
@@ -49,12 +49,12 @@ def scenario_robot(path: str | Path) -> Any:
 
 
 # --------------------------------------------------------------------------- handlers
-def _too_long(command: str, utterance: str) -> bool:
+def _too_long(args: argparse.Namespace, command: str) -> bool:
     from kbengine.language.limits import utterance_problem
 
-    problem = utterance_problem(utterance)
+    problem = utterance_problem(args.utterance)
     if problem:
-        print(f"sandy {command}: UTTERANCE: {problem}", file=sys.stderr)
+        fail(args, f"sandy {command}", f"UTTERANCE: {problem}")
     return problem is not None
 
 
@@ -62,15 +62,14 @@ def _parse_cmd(args: argparse.Namespace) -> int:
     from kbengine.language.lexicon import Lexicon
     from kbengine.language.parser import parse
 
-    if _too_long("parse", args.utterance):
+    if _too_long(args, "parse"):
         return 2
 
     if args.scenario:
         try:
             lexicon = Lexicon.from_kb(scenario_robot(args.scenario).kb)
         except KBError as exc:
-            print(f"sandy parse: {exc}", file=sys.stderr)
-            return 2
+            return fail(args, "sandy parse", str(exc), getattr(exc, "problems", None))
     else:
         lexicon = _default_lexicon()
     result = parse(args.utterance, lexicon)
@@ -131,19 +130,16 @@ def _ground_cmd(args: argparse.Namespace) -> int:
     from kbengine.language.lexicon import Lexicon
     from kbengine.language.parser import parse
 
-    if _too_long("ground", args.utterance):
+    if _too_long(args, "ground"):
         return 2
     try:
         robot = scenario_robot(args.scenario)
     except KBError as exc:
-        print(f"sandy ground: {exc}", file=sys.stderr)
-        return 2
+        return fail(args, "sandy ground", str(exc), getattr(exc, "problems", None))
     kb, geometry = robot.kb, robot.geometry
     speaker = args.by or robot.scenario.first_person
     if args.by and args.by not in robot.world.people:
-        print(f"sandy ground: --by: no person named {args.by!r} in {args.scenario}",
-              file=sys.stderr)
-        return 2
+        return fail(args, "sandy ground", f"--by: no person named {args.by!r} in {args.scenario}")
     lexicon = Lexicon.from_kb(kb)
     parsed = parse(args.utterance, lexicon)
     result = ground(parsed, kb, geometry, speaker=speaker, use_qsr=not args.no_qsr,
