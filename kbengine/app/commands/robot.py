@@ -69,7 +69,8 @@ def cmd_repl(args: argparse.Namespace) -> int:
     from kbengine.scenario.bundled import resolve_scenario
 
     target = resolve_scenario(args.target) if args.target else None
-    return run_repl(target, kb_dir=Path(args.kb_dir) if args.kb_dir else None)
+    return run_repl(target, kb_dir=Path(args.kb_dir).expanduser() if args.kb_dir else None,
+                    fresh=args.fresh)
 
 
 def cmd_scenarios(args: argparse.Namespace) -> int:
@@ -108,6 +109,10 @@ def register(sub) -> None:
     p.set_defaults(func=cmd_scenarios)
     p = sub.add_parser("repl", help="the interactive console")
     p.add_argument("target", nargs="?",
-                   help="a scenario or world file, or a bundled scenario's name, to start from")
-    p.add_argument("--kb-dir", help="where the KB persists between sessions (default ~/.sandy/kb)")
+                   help="a scenario or world file to start from, or a bundled scenario's name (home)")
+    p.add_argument("--kb-dir", metavar="DIR",
+                   help="the folder of this world's session (default: one folder per scenario "
+                        "under ~/.sandy/sessions/)")
+    p.add_argument("--fresh", action="store_true",
+                   help="forget the saved session: start from the scenario's knowledge")
     p.set_defaults(func=cmd_repl)
