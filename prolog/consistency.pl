@@ -34,7 +34,7 @@ messages.pl puts each violation into words.
 :- use_module(library(apply), [partition/4]).
 :- use_module(library(lists), [append/3, member/2]).
 :- use_module(library(pairs), [group_pairs_by_key/2]).
-:- use_module(tbox, [class/2, is_class/2, subclass_of/3, kind_of/3]).
+:- use_module(tbox, [class/2, is_class/2, subclass_of/3, kind_of/3, disjoint_pair/3]).
 :- use_module(abox, [type_of/3]).
 :- use_module(relations, [support_relation/1, negative_relation/2, is_relation/2]).
 
@@ -62,7 +62,7 @@ violation(M, disjoint_class, [C, A, B]) :-
     M:disjoint(A, B),
     distinct(C, ( kind_of(M, C, A), kind_of(M, C, B) )).
 violation(M, disjoint_instance, [E, A, B]) :-
-    M:disjoint(A, B),
+    disjoint_pair(M, A, B),
     distinct(E, ( type_of(M, E, A), type_of(M, E, B) )).
 violation(M, class_conflict, [E, A, B]) :-
     distinct(E, M:instance_of(E, _)),
@@ -190,7 +190,7 @@ class_violation(M, C, E, K, D) :-
     (   \+ is_class(M, C)
     ->  K = unknown_class, D = [C, instance_of(E, C)]
     ;   K = disjoint_instance, D = [E, A, B],
-        M:disjoint(A, B), kind_of(M, C, A), kind_of(M, C, B)
+        disjoint_pair(M, A, B), kind_of(M, C, A), kind_of(M, C, B)
     ).
 
 change_violation(M, tell(is_a(C, D)), K, Det) :- !,
@@ -199,7 +199,7 @@ change_violation(M, tell(is_a(C, D)), K, Det) :- !,
     ;   K = disjoint_class, Det = [X, A, B],
         M:disjoint(A, B), kind_of(M, X, C), kind_of(M, X, A), kind_of(M, X, B)
     ;   K = disjoint_instance, Det = [E, A, B],
-        M:disjoint(A, B),
+        disjoint_pair(M, A, B),
         ( kind_of(M, C, A) ; kind_of(M, C, B) ),
         type_of(M, E, C), type_of(M, E, A), type_of(M, E, B)
     ).
@@ -265,7 +265,7 @@ functional_subject(M, N, S) :-
     distinct(S, M:G).
 
 entity_disjoint(M, E, disjoint_instance, [E, A, B]) :-
-    M:disjoint(A, B),
+    disjoint_pair(M, A, B),
     type_of(M, E, A), type_of(M, E, B).
 
 %  class_conflict(+M, +E, -A, -B): E is asserted to be of two classes neither of which is a

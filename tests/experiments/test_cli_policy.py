@@ -1,4 +1,4 @@
-"""``sandy experiment handover|defender`` (spec/cli.md "Experiments", thesis 7.3)."""
+"""``sandy experiment handover|defender`` (docs/cli.md "Experiments", thesis 7.3)."""
 
 from __future__ import annotations
 

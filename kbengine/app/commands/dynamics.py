@@ -25,7 +25,7 @@ def _add_once(group: argparse._ArgumentGroup, flag: str, **kw) -> None:
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    """The options of the ``dynamics`` experiment (spec/cli.md "Experiments")."""
+    """The options of the ``dynamics`` experiment (docs/cli.md "Experiments")."""
     g = p.add_argument_group("dynamics (thesis 8.3)")
     # literal choices: importing sim2d.dynamics (scikit-learn) only when the experiment runs
     g.add_argument("--system", choices=("cartpole", "quadrotor"), default="cartpole",
