@@ -29,7 +29,7 @@ from typing import Any
 from .classifier import ActionMixtures
 from .errors import PolicyValueError
 from .handover import ACTIONS, Handover
-from .mdp import features_of, is_terminal
+from .mdp import feasible_actions, features_of, is_terminal
 
 __all__ = ["TransferOutcome", "LearnedHandover"]
 
@@ -77,7 +77,8 @@ class LearnedHandover:
         for _ in range(self.max_steps):
             if is_terminal(self.mdp, state):
                 break
-            a = self.policy.act(features_of(self.mdp, state))
+            a = self.policy.act(features_of(self.mdp, state),
+                                allowed=feasible_actions(self.mdp, state))
             names.append(ACTIONS[a])
             state = self.mdp.step(state, a)
         ok = is_terminal(self.mdp, state)

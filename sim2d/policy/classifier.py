@@ -26,7 +26,7 @@ rule of Eq. 7.3 compares -- do not depend on it.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -203,14 +203,41 @@ class ActionMixtures:
         """π(s) = argmax_j p(a_j | s) for states ``(M, F)`` (ties: the lowest index)."""
         return np.argmax(self.log_posterior(features), axis=1)
 
-    def act(self, features: np.ndarray) -> int:
-        """π(s) for one state."""
-        return int(self.predict(np.asarray(features, dtype=float)[None])[0])
-
-    def sample(self, features: np.ndarray, rng: np.random.Generator) -> int:
-        """An action drawn from the class posterior at one state (stochastic roll-outs)."""
+    def _joint(self, features: np.ndarray, allowed: Sequence[int] | None) -> np.ndarray:
         joint = self.log_affordances(np.asarray(features, dtype=float)[None])[0] + self.log_priors
+        if allowed is not None:
+            mask = np.full(self.n_actions, -np.inf)
+            mask[np.asarray(list(allowed), dtype=int)] = 0.0
+            joint = joint + mask
+        return joint
+
+    def act(self, features: np.ndarray, allowed: Sequence[int] | None = None) -> int:
+        """π(s) for one state: the argmax of the class posterior among ``allowed`` (the
+        state's feasible actions; default every action). An allowed set the classifier
+        gives no mass (only unlabelled actions) yields its lowest action.
+
+        >>> import numpy as np
+        >>> pi = ActionMixtures.fit(np.array([[0.0], [0.1], [1.0], [1.1]]),
+        ...                         np.array([0, 0, 1, 1]), n_actions=3)
+        >>> pi.act(np.array([0.05])), pi.act(np.array([0.05]), allowed=[1, 2])
+        (0, 1)
+        """
+        if allowed is None:
+            return int(self.predict(np.asarray(features, dtype=float)[None])[0])
+        joint = self._joint(features, allowed)
+        if not np.isfinite(joint.max()):
+            return int(min(allowed))
+        return int(np.argmax(joint))
+
+    def sample(self, features: np.ndarray, rng: np.random.Generator,
+               allowed: Sequence[int] | None = None) -> int:
+        """An action drawn from the class posterior at one state (stochastic roll-outs),
+        among ``allowed`` when given (uniformly when the classifier gives them no mass)."""
+        joint = self._joint(features, allowed)
         top = float(joint.max())
+        if allowed is not None and not math.isfinite(top):
+            options = sorted(int(a) for a in allowed)
+            return options[int(rng.integers(0, len(options)))]
         cdf = np.cumsum(np.exp(joint - (top if math.isfinite(top) else 0.0)))
         return min(int(np.searchsorted(cdf, rng.random() * cdf[-1], side="right")),
                    self.n_actions - 1)

@@ -103,6 +103,12 @@ MAX_DISTANCE = 0.8
 """Hand-ball distance at which the distance reward reaches 0 (m)."""
 
 
+HEAD_ACTIONS = tuple(ACTIONS.index(a) for a in ("H-L", "H-R", "H-U", "H-D"))
+NULL = ACTIONS.index("B-N")
+_ALWAYS = frozenset(ACTIONS.index(a) for a in ("B-RL", "B-RR"))
+"""Rotations of the body always change the state."""
+
+
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -139,15 +145,25 @@ def observe(s: np.ndarray) -> np.ndarray:
     return s
 
 
-def _move_arm(s: np.ndarray, side: int, axis: int, sign: float) -> None:
-    base = LEFT_HAND if side == 0 else RIGHT_HAND
-    e = s[base:base + 3].copy()
+def _move_arm_vector(e: np.ndarray, axis: int, sign: float) -> None:
     e[axis] += sign * STEPS["arm"]
     e[0] = max(e[0], -0.05)
     norm = float(np.sqrt(e @ e))
     if norm > REACH:  # a stretched arm swings: the hand slides on the sphere of reach
         e *= REACH / norm
+
+
+def _move_arm(s: np.ndarray, side: int, axis: int, sign: float) -> None:
+    base = LEFT_HAND if side == 0 else RIGHT_HAND
+    e = s[base:base + 3].copy()
+    _move_arm_vector(e, axis, sign)
     s[base:base + 3] = e
+
+
+_ARM_MOVES = {"F": (0, 1.0), "B": (0, -1.0), "L": (1, 1.0), "R": (1, -1.0),
+              "U": (2, 1.0), "D": (2, -1.0)}
+_BODY_MOVES = {"F": (STEPS["body"], 0.0), "B": (-STEPS["body"], 0.0),
+               "L": (0.0, STEPS["side"]), "R": (0.0, -STEPS["side"])}
 
 
 def _move_body(s: np.ndarray, forward: float, left: float) -> None:
@@ -199,6 +215,48 @@ class Handover:
         """The robot holds the ball."""
         return bool(state[HOLDING] > 0.5)
 
+    def feasible(self, state: np.ndarray) -> list[int]:
+        """The actions that change something in ``state`` (MDP ``feasible``, Alg. 6), and null.
+
+        Opening an open hand, closing a closed one, turning the head against its limit,
+        stepping into the person or pushing an arm against its reach are not executable:
+        each would be a second null action. The learners evaluate, label and execute only
+        feasible actions, so a policy cannot idle on a disguised null.
+        """
+        if state[HOLDING] > 0.5:
+            return [NULL]
+        out = []
+        for a in range(len(ACTIONS)):
+            if a == NULL or a in _ALWAYS:
+                out.append(a)
+                continue
+            name = ACTIONS[a]
+            part, _, move = name.partition("-")
+            if part in ("LH", "RH"):
+                closed = state[LEFT_CLOSED if part == "LH" else RIGHT_CLOSED] > 0.5
+                if closed == (move == "O"):
+                    out.append(a)
+            elif part == "H":
+                value, limit = ((state[PAN], PAN_LIMIT if move == "L" else -PAN_LIMIT)
+                                if move in ("L", "R") else
+                                (state[TILT], TILT_LIMIT[1] if move == "U" else TILT_LIMIT[0]))
+                if abs(value - limit) > 1e-9:
+                    out.append(a)
+            elif part == "B":
+                forward, left = _BODY_MOVES[move]
+                c, n = math.cos(state[YAW]), math.sin(state[YAW])
+                x = state[X] + c * forward - n * left
+                y = state[Y] + n * forward + c * left
+                if math.hypot(BALL[0] - x, BALL[1] - y) >= CLEARANCE:
+                    out.append(a)
+            else:
+                base = LEFT_HAND if part == "LA" else RIGHT_HAND
+                e = np.array(state[base:base + 3])
+                _move_arm_vector(e, *_ARM_MOVES[move])
+                if np.max(np.abs(e - state[base:base + 3])) > 1e-6:
+                    out.append(a)
+        return out
+
     def step(self, state: np.ndarray, action: int) -> np.ndarray:
         """Execute one of the 27 actions (pure: returns a new state)."""
         s = np.array(state, dtype=float)
@@ -226,8 +284,7 @@ class Handover:
                 s[YAW] = _wrap(s[YAW] + (STEPS["turn"] if move == "RL" else -STEPS["turn"]))
         elif part in ("LA", "RA"):
             side = 0 if part == "LA" else 1
-            axis, sign = {"F": (0, 1.0), "B": (0, -1.0), "L": (1, 1.0), "R": (1, -1.0),
-                          "U": (2, 1.0), "D": (2, -1.0)}[move]
+            axis, sign = _ARM_MOVES[move]
             _move_arm(s, side, axis, sign)
         elif part in ("LH", "RH"):
             side = 0 if part == "LH" else 1
@@ -287,8 +344,6 @@ def demonstrator(mdp: Handover, state: np.ndarray, rng: np.random.Generator,
     return ACTIONS.index(names[0] if err[axis] > 0 else names[1])
 
 
-HEAD_ACTIONS = tuple(ACTIONS.index(a) for a in ("H-L", "H-R", "H-U", "H-D"))
-NULL = ACTIONS.index("B-N")
 
 
 def eye_contact_prior(features: np.ndarray, actions: np.ndarray

@@ -19,7 +19,7 @@ import numpy as np
 
 from .classifier import DEFAULT_COMPONENTS, ActionMixtures
 from .errors import PolicyValueError
-from .mdp import Demonstrations, features_of, is_terminal
+from .mdp import Demonstrations, feasible_actions, features_of, is_terminal
 from .uct import DEFAULT_EXPLORATION, SearchStats
 
 __all__ = [
@@ -139,7 +139,7 @@ def trajectory(mdp: Any, policy: ActionMixtures, s0: np.ndarray, steps: int
     for _ in range(steps):
         if is_terminal(mdp, s):
             break
-        s = mdp.step(s, policy.act(features_of(mdp, s)))
+        s = mdp.step(s, policy.act(features_of(mdp, s), allowed=feasible_actions(mdp, s)))
         out.append(s)
     return out
 
@@ -176,8 +176,9 @@ class PolicyFunction:
         self.policy = policy
 
     def __call__(self, state: np.ndarray) -> int:
-        """π(features(s))."""
-        return self.policy.act(features_of(self.mdp, state))
+        """π(features(s)) among the feasible actions of ``s``."""
+        return self.policy.act(features_of(self.mdp, state),
+                               allowed=feasible_actions(self.mdp, state))
 
 
 def run_iterations(mdp: Any, config: LearningConfig, policy: ActionMixtures,

@@ -9,7 +9,10 @@ until it reaches a node with an untried candidate, which it expands (one simulat
 it then rolls out to depth ``H`` with a default policy and back-propagates the *final*
 reward ``R(s_{t+H})`` to every traversed ``(s, a)`` (Q is the mean of those rewards). The
 budget is ``K`` simulations per candidate action of the root. The result is the best path
-``{(s_{t+h-1}, a*_h) | h = 1..H}`` (greedy in Q), the D_new of Alg. 7 and Alg. 8.
+``{(s_{t+h-1}, a*_h) | h = 1..H}``, the D_new of Alg. 7 and Alg. 8, following at each node
+its most visited action (the "robust child" of the MCTS literature, ties by Q): with a few
+simulations per action, the largest mean of a child tried once or twice is mostly luck,
+while UCT's own selection concentrates visits on the actions whose Q holds up.
 
 Which actions are candidates of a node is the caller's choice (:class:`Candidates`):
 plain UCT uses every feasible action; π-STAM (:mod:`sim2d.policy.stam`) uses the actions
@@ -149,9 +152,9 @@ class RolloutPolicy:
         feasible = feasible_actions(self.mdp, state)
         if self.policy is not None:
             features = features_of(self.mdp, state)
-            a = self.policy.sample(features, rng) if self.sample else self.policy.act(features)
-            if a in feasible:
-                return a
+            if self.sample:
+                return int(self.policy.sample(features, rng, allowed=feasible))
+            return int(self.policy.act(features, allowed=feasible))
         return int(feasible[int(rng.integers(0, len(feasible)))])
 
 
@@ -194,8 +197,8 @@ class _Node:
         return best
 
     def best(self) -> int:
-        """Greedy in Q (ties: more visits, then the lower index)."""
-        return max(self.children, key=lambda a: (round(self.q(a), 12), self.n[a], -a))
+        """The most visited action ("robust child"; ties: higher Q, then the lower index)."""
+        return max(self.children, key=lambda a: (self.n[a], round(self.q(a), 12), -a))
 
 
 def _check(horizon: int, simulations: int) -> None:

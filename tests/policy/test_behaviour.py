@@ -15,14 +15,14 @@ from ..sim2d.worlds import SANDY_WORLD
 
 
 class ExpertPolicy:
-    """A test double with the policy interface (``act(features)``) that always reaches:
+    """A test double with the policy interface (``act(features, allowed)``) that always reaches:
     the integration tests need a policy known to succeed (the GMM classifiers learned
     here do not always; docs/policy-learning.md)."""
 
     def __init__(self) -> None:
         self.mdp = Handover()
 
-    def act(self, features: np.ndarray) -> int:
+    def act(self, features: np.ndarray, allowed: object = None) -> int:
         return reaching_expert(self.mdp, np.asarray(features, dtype=float))
 
 

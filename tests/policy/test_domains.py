@@ -153,3 +153,28 @@ def test_defender_features_are_the_thesis_state() -> None:
     d = Defender()
     s = d.initial_state(np.random.default_rng(0))
     assert d.features(s).tolist() == s[:6].tolist()  # (p_r, p_b, v_b)
+
+
+def test_handover_feasible_actions_are_exactly_those_that_change_the_state() -> None:
+    """No disguised null: an action other than B-N is feasible iff it changes the state."""
+    h = Handover()
+    rng = np.random.default_rng(5)
+    null = ACTIONS.index("B-N")
+    seen_infeasible = set()
+    for _ in range(40):
+        s = h.initial_state(rng)
+        for _ in range(30):
+            feasible = h.feasible(s)
+            assert null in feasible
+            for a in range(len(ACTIONS)):
+                if a == null:
+                    continue
+                changed = not np.array_equal(h.step(s, a), s)
+                assert (a in feasible) == changed, (ACTIONS[a], s)
+                if not changed:
+                    seen_infeasible.add(ACTIONS[a])
+            s = h.step(s, feasible[int(rng.integers(0, len(feasible)))])
+            if h.terminal(s):
+                break
+    # the open hands of the initial states are exercised
+    assert {"LH-O", "RH-O"} <= seen_infeasible

@@ -189,3 +189,23 @@ def test_same_seed_same_result_with_one_and_two_workers(algorithm: str) -> None:
                          [(r.labels, r.search.expansions, r.search.random)
                           for r in result.history]))
     assert outcomes[0] == outcomes[1]
+
+
+def test_classifier_policies_act_among_the_feasible_actions_only() -> None:
+    """A learned policy never picks an action its state does not allow (handover: opening
+    an open hand), even when the classifier's overall argmax is that action."""
+    from sim2d.policy.classifier import ActionMixtures
+    from sim2d.policy.handover import ACTIONS, Handover
+
+    h = Handover()
+    rng = np.random.default_rng(2)
+    states = [h.initial_state(rng) for _ in range(30)]
+    open_right = ACTIONS.index("RH-O")
+    # a classifier that labels every state "open the right hand" and a few "body forward"
+    labels = np.array([open_right] * 25 + [ACTIONS.index("B-F")] * 5)
+    pi = ActionMixtures.fit(np.array(states), labels, n_actions=len(ACTIONS))
+    assert int(pi.predict(np.array(states[:1]))[0]) == open_right
+    fn = PolicyFunction(h, pi)
+    for s in states:
+        assert fn(s) in h.feasible(s)
+        assert fn(s) != open_right  # the hands are open in every initial state
