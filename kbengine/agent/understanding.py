@@ -83,6 +83,9 @@ class Understanding(RobotBase):
             return self.hear(text, speaker=self.scenario.first_person)
         pending, self.pending = self.pending, None
         self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
+        if dialogue.is_cancel(text):  # "no", "never mind": the question ends politely
+            self.narrate("Sandy: all right, it will not do it.")
+            return CommandOutcome(CommandStatus.DONE, "All right, I will not do it.")
         self._refresh_dynamic_geometry()
         result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
                                          lexicon=self.lexicon, use_qsr=self.use_qsr)
@@ -101,6 +104,10 @@ class Understanding(RobotBase):
         roles = dict(result.roles)
         for line in explanation_lines(result):
             self.narrate("  " + line)
+        if status is GroundingStatus.ANSWERED:  # a question about the map: no plan
+            reply = result.message or "I don't know."
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome(CommandStatus.ANSWERED, reply)
         if status is GroundingStatus.AMBIGUOUS:
             self.pending = Pending(result, parsed, speaker, utterance)
             question = result.question or "Which one do you mean?"
@@ -120,6 +127,9 @@ class Understanding(RobotBase):
         if result.learned:
             self.narrate("Sandy learns: " + ", ".join(fmt_fact(f) for f in result.learned))
         frames = list(parsed.frames)
+        if result.is_statement and status is GroundingStatus.UNKNOWN and not result.learned and result.message:
+            self.narrate(f"Sandy: {result.message}")  # "this is a radio" with nothing pointed at
+            return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, result.message)
         if result.is_statement or (status is GroundingStatus.UNKNOWN and result.learned and not roles):
             reply = "I see. " + ("I learned: " + ", ".join(fmt_fact(f) for f in result.learned)
                                  if result.learned else "I knew that already.")
