@@ -1,4 +1,4 @@
-"""The ``sandy`` command (shared/spec/cli.md).
+"""The ``sandy`` command (docs/cli.md).
 
 Every subcommand lives in a module of :mod:`kbengine.app.commands` exposing
 ``register(subparsers)``; the handler it sets returns an exit code: 0 success, 1 the work
@@ -43,6 +43,7 @@ COMMANDS = (
     Command("demo", _ROBOT,
             "play the bundled Sandy scenario (thesis 1.1) with a narrated transcript"),
     Command("run", _ROBOT, "play scenario files and check their expectations"),
+    Command("scenarios", _ROBOT, "list the bundled scenarios (names for run and repl)"),
     Command("repl", _ROBOT, "the interactive console"),
     Command("parse", _UNDERSTAND, "parse an utterance into frames"),
     Command("ground", _UNDERSTAND, "parse and ground an utterance in a scenario"),
@@ -136,8 +137,9 @@ def _run(argv: list[str]) -> int:
     try:
         return int(args.func(args) or 0)
     except KBError as exc:
-        print(f"sandy: error: {exc}", file=sys.stderr)
-        return 2
+        from kbengine.app.commands import fail
+
+        return fail(args, "sandy: error", str(exc), getattr(exc, "problems", None))
     except KeyboardInterrupt:
         print("sandy: interrupted", file=sys.stderr)
         return 130

@@ -1,4 +1,4 @@
-"""The scenario runner: ``sandy run`` (shared/spec/scenario.md, shared/spec/cli.md).
+"""The scenario runner: ``sandy run`` (docs/scenario.md, docs/cli.md).
 
 Plays each step on a :class:`~kbengine.agent.Robot` and checks the step's expectations
 against the robot's reply, grounding and first plan, its KB (read-only goals) and the
@@ -64,8 +64,11 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
     """The expectations of ``step`` that do not hold, each said in words."""
     expect: Mapping[str, Any] = step.expect
     unmet: list[str] = []
-    if "status" in expect and outcome.status != expect["status"]:
-        unmet.append(f"status is {str(outcome.status)!r}, expected {expect['status']!r}")
+    allowed = expect.get("status")
+    allowed = [allowed] if isinstance(allowed, str) else allowed
+    if allowed is not None and str(outcome.status) not in allowed:
+        unmet.append(f"status is {str(outcome.status)!r}, expected "
+                     + " or ".join(repr(a) for a in allowed))
     if "says" in expect and str(expect["says"]).lower() not in outcome.reply.lower():
         unmet.append(f"reply {outcome.reply!r} does not contain {expect['says']!r}")
     for role, entity in dict(expect.get("grounded", {})).items():
@@ -78,11 +81,14 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
         if got != want:
             unmet.append(f"plan begins {outcome.plan[: len(want)]}, expected {list(expect['plan'])}")
     for goal in expect.get("kb", []):
-        if not _kb_holds(robot, goal):
-            unmet.append(f"kb: {goal} does not hold")
+        holds, error = _kb_holds(robot, goal, strict=False)
+        if not holds:
+            unmet.append(f"kb: {goal} does not hold" + (f" ({error})" if error else ""))
     for goal in expect.get("kb_not", []):
-        if _kb_holds(robot, goal):
-            unmet.append(f"kb_not: {goal} holds")
+        # strict: a predicate nothing in the KB has (a typo) is an error, never "holds not"
+        holds, error = _kb_holds(robot, goal, strict=True)
+        if holds or error:
+            unmet.append(f"kb_not: {goal} " + (f"cannot be evaluated: {error}" if error else "holds"))
     for fact in expect.get("world", []):
         if not robot.world.holds(fact):
             unmet.append(f"world: {fact} does not hold")
@@ -98,11 +104,12 @@ def _norm(action: str) -> str:
     return "".join(action.split())
 
 
-def _kb_holds(robot: Robot, goal: str) -> bool:
+def _kb_holds(robot: Robot, goal: str, *, strict: bool) -> tuple[bool, str | None]:
+    """Whether the goal holds in the robot's KB, and the error when it cannot be evaluated."""
     try:
-        return bool(robot.kb.ask_text(goal))
-    except KBError:
-        return False
+        return bool(robot.kb.ask_text(goal, strict=strict)), None
+    except KBError as exc:
+        return False, str(exc).strip().splitlines()[0]
 
 
 def run_scenario(
@@ -136,5 +143,5 @@ def run_scenario(
         (out / "trace.jsonl").write_text(report.trace, encoding="utf-8")
         import sim2d
 
-        sim2d.render_png(robot.world, out / "world.png")
+        sim2d.render_png(robot.world, out / "world.png", beliefs=robot.believed_positions())
     return report
