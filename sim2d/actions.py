@@ -6,12 +6,24 @@ commands the robot without stepping the physics (the driver calls ``world.step(d
 Each succeeds on reachable targets and fails cleanly otherwise, with a
 :class:`FailureKind` and a sentence in ``failure_reason``.
 
+**Beliefs decide where the robot goes; the world decides what happens** (thesis 6.2.2:
+situated behaviours driven by the semantic map). Every target pose, search area and
+manipulation target comes from ``beliefs`` -- the caller's :class:`Beliefs`, the robot's
+believed geometry of the things it names -- and from its affordance model. The simulator
+then judges physically: a grasp closes on the real object of the believed class that lies
+within :data:`GRASP_GATE` of where the robot believed it, an object is put on the real
+surface under the believed support, a handover goes to the person in front of the robot.
+A failure reports what the robot observed ("no mug within reach where mug_3 was believed
+to be"), never where a thing truly is. Without ``beliefs`` an action uses
+:class:`WorldBeliefs` (perfect knowledge: the simulator on its own, its tests, the
+affordance benches); Sandy's agent always passes its own semantic map.
+
 - ``goto(Place)``: A* on the occupancy grid inflated by the robot's radius, then a
   path-following controller that keeps clear of people; the goal is the pose the
-  affordance model gives (``affordances.best_pose``) or the front of the target.
+  affordance model gives (``affordances.best_pose``) or the front of the believed target.
 - ``search(Object, Place)``: go to the place and look around with the camera.
 - ``pick``, ``place``, ``take_out``, ``put_in``: from where the robot is; the robot must
-  be near (``near(robot, X)``), the object where it should be, the hand full or empty.
+  be near (its arm reaches the believed footprint), the hand full or empty.
 - ``handover``/``receive``: approach the person from the front, wait for their
   attention, then pass the object (thesis 1.1: Sandy and Daniele).
 - ``follow(Person)``: keep the follower pose behind the person for ``duration`` seconds.
@@ -29,14 +41,15 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Protocol
 
 from shapely.geometry import Point
 
-from .bodies import Pose, wrap_degrees
+from .bodies import EntityState, PersonState, Pose, wrap_degrees
 from .errors import UnknownActionError
 from .navigation import PathFollower, nearest_free, plan_path
+from .sensors import Detection
 from .world import World
 from .worldfile import EntityKind
 
@@ -44,11 +57,20 @@ from .worldfile import EntityKind
 #: than :data:`NEAR_DISTANCE` (the ``near`` fact of expectations): standing at a table's
 #: edge the robot can still reach the middle of it.
 ARM_REACH = 1.0
+#: A grasp (or a look into a container) closes on a real object whose footprint is within
+#: this many metres of the believed centre: the robot re-detects the object at close range
+#: (thesis 6.3.2: objects half a metre off in the map were still fetched).
+GRASP_GATE = 0.45
+#: A support or container is the real one within this many metres of the believed one.
+SUPPORT_GATE = 0.6
 
 __all__ = [
     "ActionStatus",
     "FailureKind",
     "AffordanceModel",
+    "Beliefs",
+    "WorldBeliefs",
+    "StaticBeliefs",
     "SituatedAction",
     "Goto",
     "Search",
@@ -64,6 +86,9 @@ __all__ = [
     "run_action",
     "MANIPULATION_TIME",
     "TRANSFER_TIME",
+    "ARM_REACH",
+    "GRASP_GATE",
+    "SUPPORT_GATE",
 ]
 
 MANIPULATION_TIME = 1.5
@@ -87,7 +112,7 @@ class FailureKind(enum.Enum):
     """Why an action failed."""
 
     UNKNOWN_TARGET = "unknown_target"
-    """An argument names nothing in the world."""
+    """An argument names nothing the robot knows."""
     BAD_TARGET = "bad_target"
     """The argument exists but is the wrong kind (e.g. placing on a person)."""
     UNREACHABLE = "unreachable"
@@ -112,12 +137,60 @@ class FailureKind(enum.Enum):
     """follow could not keep up with the person."""
 
 
+class Beliefs(Protocol):
+    """What the robot believes of the things its actions name (thesis 6.2.2).
+
+    ``entities`` maps the robot's names to believed states (footprint, centre, heading,
+    class, kind, the believed support in ``on``/``in_``/``held_by``, ``is_container``);
+    ``people`` maps people's names to their tracked state. Both are read at every use, so
+    a live map keeps actions up to date.
+    """
+
+    @property
+    def entities(self) -> Mapping[str, EntityState]:
+        """Believed entities by the robot's names."""
+        ...
+
+    @property
+    def people(self) -> Mapping[str, PersonState]:
+        """Tracked people by name."""
+        ...
+
+
+class WorldBeliefs:
+    """Perfect beliefs: the world's own state (the simulator used on its own, in tests
+    and benches; a robot passes what it believes instead)."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+
+    @property
+    def entities(self) -> Mapping[str, EntityState]:
+        """The world's entities."""
+        return self.world.entities
+
+    @property
+    def people(self) -> Mapping[str, PersonState]:
+        """The world's people."""
+        return self.world.people
+
+
+class StaticBeliefs:
+    """Beliefs given as plain mappings (e.g. a semantic map exported for one action)."""
+
+    def __init__(self, entities: Mapping[str, EntityState],
+                 people: Mapping[str, PersonState] | None = None) -> None:
+        self.entities = dict(entities)
+        self.people = dict(people or {})
+
+
 class AffordanceModel(Protocol):
     """What ``affordances=`` must offer: the best pose (x, y, heading in degrees) for an
-    action with its arguments, or None to let the action use its geometric default."""
+    action with its arguments, evaluated on the believed geometry ``beliefs``, or None to
+    let the action use its geometric default."""
 
-    def best_pose(self, world: World, action_name: str,
-                  args: tuple[str, ...]) -> tuple[float, float, float] | None:
+    def best_pose(self, world: World, action_name: str, args: tuple[str, ...],
+                  beliefs: Any = None) -> tuple[float, float, float] | None:
         """The pose maximising the action's affordance (thesis 5.2 greedy policy)."""
         ...
 
@@ -132,10 +205,13 @@ class SituatedAction:
     action_name = "action"
 
     def __init__(self, world: World, args: Sequence[str], *, affordances: Any = None,
-                 **options: Any) -> None:
+                 beliefs: Beliefs | None = None, **options: Any) -> None:
         self.world = world
         self.args = tuple(args)
         self.affordances = affordances
+        self.beliefs: Beliefs = beliefs if beliefs is not None else WorldBeliefs(world)
+        #: What the robot saw during the action (detections name nothing).
+        self.observed: list[Detection] = []
         self.options = dict(options)
         self.name = f"{self.action_name}({', '.join(self.args)})"
         self.failure_reason: str | None = None
@@ -211,16 +287,28 @@ class SituatedAction:
         return self.status
 
     # helpers --------------------------------------------------------------
+    def _belief(self, name: str) -> EntityState | PersonState | None:
+        person = self.beliefs.people.get(name)
+        if person is not None:
+            return person
+        return self.beliefs.entities.get(name)
+
     def _require(self, name: str) -> bool:
-        if not self.world.has(name) or name == "robot":
-            self._fail(FailureKind.UNKNOWN_TARGET, f"{name} is not in the world")
+        if name == "robot" or self._belief(name) is None:
+            self._fail(FailureKind.UNKNOWN_TARGET, f"the robot knows nothing called {name}")
             return False
         return True
 
+    def _believed_distance(self, name: str) -> float:
+        b = self._belief(name)
+        if b is None:
+            return math.inf
+        x, y, _ = self.world.robot_pose()
+        return float(b.footprint.distance(Point(x, y)))
+
     def _near(self, name: str) -> bool:
-        return self.world.distance_to("robot", name) <= ARM_REACH
-
-
+        """The arm reaches where ``name`` is believed to be."""
+        return self._believed_distance(name) <= ARM_REACH
 class _Driver:
     """Plans with A* and follows the path; detects lack of progress and re-plans."""
 
@@ -300,18 +388,99 @@ class _Driver:
         return "running"
 
 
+# ---------------------------------------------------------------------- the world's judgement
+def _real_items(world: World) -> list[EntityState]:
+    return [e for e in world.entities.values() if e.kind == EntityKind.ITEM]
+
+
+def _resolve(world: World, believed: EntityState, *, items: bool, cls: str | None = None,
+             gate: float = GRASP_GATE, exclude_held: bool = True) -> EntityState | None:
+    """The real thing physically at the believed geometry (the simulator's judgement,
+    never shown to the robot): of the real items (``items``) or supports/containers,
+    of class ``cls`` when given, the one whose footprint is nearest the believed centre,
+    within ``gate`` metres."""
+    c = Point(float(believed.center[0]), float(believed.center[1]))
+    best: tuple[float, str, EntityState] | None = None
+    for e in world.entities.values():
+        if e.kind in (EntityKind.AREA, EntityKind.WALL, EntityKind.DOOR):
+            continue
+        if items and e.kind != EntityKind.ITEM:
+            continue
+        if exclude_held and e.held_by is not None and e.held_by != "robot":
+            continue
+        if cls is not None and e.cls != cls:
+            continue
+        d = float(e.footprint.distance(c))
+        if d <= gate and (best is None or (d, e.name) < best[:2]):
+            best = (d, e.name, e)
+    return None if best is None else best[2]
+
+
+def _real_distance(world: World, name: str) -> float:
+    return world.distance_to("robot", name)
+
+
+def _person_in_front(world: World, person: str) -> PersonState | None:
+    """The person the robot faces for an exchange: people keep their names (the robot
+    recognises the people it talks to), the world says whether they are really there."""
+    p = world.people.get(person)
+    if p is None:
+        return None
+    x, y, _ = world.robot_pose()
+    return p if math.hypot(p.pose[0] - x, p.pose[1] - y) <= ARM_REACH + 0.6 else None
+
+
+# ---------------------------------------------------------------------- goal poses
+def _approach_pose(world: World, beliefs: Beliefs, name: str,
+                   resolution: float = 0.05) -> Pose | None:
+    """The geometric default goal: a reachable pose in front of the *believed* geometry
+    of ``name`` (an item: in front of its believed support; a room: inside it)."""
+    person = beliefs.people.get(name)
+    if person is not None:
+        return world.reachable_pose_at(person.footprint, person.pose[:2], person.pose[2],
+                                       kind="person", resolution=resolution)
+    b = beliefs.entities.get(name)
+    if b is None:
+        return None
+    if b.held_by is not None and b.held_by != "robot":
+        return _approach_pose(world, beliefs, b.held_by, resolution)
+    body = b.footprint
+    heading = b.heading
+    support, seen = b.on or b.in_, {name}
+    root = None
+    while support is not None and support not in seen and support in beliefs.entities:
+        seen.add(support)
+        root = beliefs.entities[support]
+        support = root.on or root.in_
+    if root is not None and root.kind != EntityKind.ITEM:
+        body = root.footprint.union(b.footprint)
+        if heading is None:
+            heading = root.heading
+    line = None
+    if b.kind == EntityKind.WALL:
+        from shapely.geometry import LineString
+
+        minx, miny, maxx, maxy = b.footprint.bounds
+        if b.heading is None and maxx - minx >= maxy - miny:
+            line = LineString([(minx, (miny + maxy) / 2), (maxx, (miny + maxy) / 2)])
+        elif b.heading is None:
+            line = LineString([((minx + maxx) / 2, miny), ((minx + maxx) / 2, maxy)])
+    return world.reachable_pose_at(b.footprint, b.center, heading, kind=b.kind, body=body,
+                                   line=line, resolution=resolution)
+
+
 def _goal_pose(world: World, action: str, args: tuple[str, ...], target: str,
-               affordances: Any, resolution: float = 0.05) -> Pose | None:
-    """The affordance model's best pose (snapped to a reachable free cell) or the
-    geometric default :meth:`World.reachable_pose_near`."""
+               affordances: Any, beliefs: Beliefs, resolution: float = 0.05) -> Pose | None:
+    """The affordance model's best pose on the believed geometry (snapped to a reachable
+    free cell) or the geometric default in front of the believed target."""
     best = getattr(affordances, "best_pose", None) if affordances is not None else None
     if best is not None:
-        pose = best(world, action, args)
+        pose = best(world, action, args, beliefs)
         if pose is not None:
             snapped = _snap(world, pose, 0.3, resolution)
             if snapped is not None:
                 return snapped
-    return world.reachable_pose_near(target, resolution=resolution)
+    return _approach_pose(world, beliefs, target, resolution)
 
 
 def _snap(world: World, pose: Sequence[float], radius: float,
@@ -328,16 +497,25 @@ def _snap(world: World, pose: Sequence[float], radius: float,
     return (x, y, float(pose[2]) if len(pose) > 2 else world.robot_pose()[2])
 
 
+def _believed_xy(beliefs: Beliefs, name: str) -> tuple[float, float] | None:
+    p = beliefs.people.get(name)
+    if p is not None:
+        return (float(p.pose[0]), float(p.pose[1]))
+    e = beliefs.entities.get(name)
+    return None if e is None else (float(e.center[0]), float(e.center[1]))
+
+
 class _Navigate(SituatedAction):
-    """Shared approach logic: go to the goal pose of ``target`` and re-plan when the
-    target (a person) moves."""
+    """Shared approach logic: go to the goal pose of the believed ``target`` and re-plan
+    when the tracked target (a person) moves."""
 
     def _start_nav(self, target: str, purpose: str) -> bool:
         self._target = target
         self._purpose = purpose
         self._driver = _Driver(self.world)
-        self._planned_at = self.world.position(target)
-        goal = _goal_pose(self.world, purpose, self.args, target, self.affordances)
+        self._planned_at = _believed_xy(self.beliefs, target)
+        goal = _goal_pose(self.world, purpose, self.args, target, self.affordances,
+                          self.beliefs)
         if goal is None:
             self._fail(FailureKind.UNREACHABLE,
                        f"no free pose near {target} that the robot can reach")
@@ -349,15 +527,16 @@ class _Navigate(SituatedAction):
         return True
 
     def _nav_tick(self, dt: float) -> str:
-        if self.world.kind(self._target) == "person":
+        if self._target in self.beliefs.people:
             self._since_retarget += dt
-            px, py = self.world.position(self._target)
+            px, py = _believed_xy(self.beliefs, self._target) or (0.0, 0.0)
+            planned = self._planned_at or (px, py)
             if (self._since_retarget >= 0.5 and math.hypot(
-                    px - self._planned_at[0], py - self._planned_at[1]) > 0.3):
+                    px - planned[0], py - planned[1]) > 0.3):
                 self._since_retarget = 0.0
                 self._planned_at = (px, py)
                 goal = _goal_pose(self.world, self._purpose, self.args, self._target,
-                                  self.affordances)
+                                  self.affordances, self.beliefs)
                 if goal is not None:
                     self._driver.plan(goal)
         state = self._driver.tick(dt)
@@ -369,32 +548,35 @@ class _Navigate(SituatedAction):
         drv = getattr(self, "_driver", None)
         if drv is not None and drv.goal is not None:
             goal = _goal_pose(self.world, self._purpose, self.args, self._target,
-                              self.affordances) or drv.goal
+                              self.affordances, self.beliefs) or drv.goal
             drv.replans = 0
             if not drv.plan(goal, drv.exclude):
                 self._fail(FailureKind.UNREACHABLE, f"no path to {self._target}")
 
 
 class Goto(_Navigate):
-    """``goto(Place)``: reach a pose near and in front of a place, entity or person."""
+    """``goto(Place)``: reach a pose near and in front of where a place, entity or person
+    is believed to be."""
 
     action_name = "goto"
 
     def _begin(self) -> None:
         (target,) = self.args
-        if not self._require(target):
-            return
-        if self.world.kind(target) == "robot":
+        if target == "robot":
             self._fail(FailureKind.BAD_TARGET, "the robot cannot go to itself")
             return
+        if not self._require(target):
+            return
         self._arrived = False
-        kind = self.world.kind(target)
-        if kind == EntityKind.ITEM and self.world.entity(target).held_by == "robot":
+        b = self.beliefs.entities.get(target)
+        if b is not None and b.kind == EntityKind.ITEM and b.held_by == "robot":
             self._arrived = True  # it is in the robot's own hand
             return
-        if kind == EntityKind.AREA and self.world.holds(f"at(robot, {target})"):
-            self._arrived = True  # already in the room
-            return
+        if b is not None and b.kind == EntityKind.AREA:
+            x, y, _ = self.world.robot_pose()
+            if b.footprint.covers(Point(x, y)):
+                self._arrived = True  # already in the room
+                return
         self._start_nav(target, "goto")
 
     def _tick(self, dt: float) -> ActionStatus:
@@ -432,163 +614,241 @@ class _Timed(SituatedAction):
 
     def _need_near(self, name: str) -> bool:
         if not self._near(name):
-            d = self.world.distance_to("robot", name)
+            d = self._believed_distance(name)
             self._fail(FailureKind.NOT_NEAR,
-                       f"the robot is not near {name} ({d:.2f} m away, its arm reaches "
-                       f"{ARM_REACH} m)")
+                       f"the robot is not near {name} ({d:.2f} m from where it is believed "
+                       f"to be, its arm reaches {ARM_REACH} m)")
             return False
         return True
 
-    def _need_item(self, name: str) -> bool:
-        if not self.world.has(name):
-            self._fail(FailureKind.OBJECT_MISSING, f"{name} is not in the world")
-            return False
-        if self.world.kind(name) != EntityKind.ITEM:
+    def _need_item(self, name: str) -> EntityState | None:
+        b = self.beliefs.entities.get(name)
+        if b is None:
+            self._fail(FailureKind.OBJECT_MISSING, f"the robot knows no {name}")
+            return None
+        if b.kind != EntityKind.ITEM:
             self._fail(FailureKind.BAD_TARGET, f"{name} is not a portable object")
-            return False
-        return True
+            return None
+        return b
 
-    def _need_support(self, name: str) -> bool:
+    def _need_support(self, name: str) -> EntityState | None | bool:
         if name == "floor":
             return True
         if not self._require(name):
-            return False
-        if self.world.kind(name) not in (EntityKind.FURNITURE, EntityKind.ITEM):
+            return None
+        b = self.beliefs.entities.get(name)
+        if b is None or b.kind not in (EntityKind.FURNITURE, EntityKind.ITEM):
             self._fail(FailureKind.BAD_TARGET, f"{name} cannot hold objects")
-            return False
-        return True
+            return None
+        return b
 
-    def _need_container(self, name: str) -> bool:
+    def _need_container(self, name: str) -> EntityState | None:
         if not self._require(name):
-            return False
-        if self.world.kind(name) in ("person", "robot") or not self.world.entity(
-                name).is_container:
+            return None
+        b = self.beliefs.entities.get(name)
+        if b is None or not b.is_container:
             self._fail(FailureKind.NOT_A_CONTAINER, f"{name} is not a container")
-            return False
-        return True
+            return None
+        return b
 
     def _need_hand_empty(self) -> bool:
-        held = self.world.robot.holding
-        if held is not None:
-            self._fail(FailureKind.HAND_FULL, f"the robot's hand already holds {held}")
+        if self.world.robot.holding is not None:
+            self._fail(FailureKind.HAND_FULL, "the robot's hand is not empty")
             return False
         return True
 
     def _need_holding(self, name: str) -> bool:
-        held = self.world.robot.holding
-        if held != name:
-            what = f"holds {held}" if held else "is empty"
-            self._fail(FailureKind.HAND_EMPTY, f"the robot does not hold {name} (its hand "
-                       f"{what})")
+        if self.world.robot.holding is None:
+            self._fail(FailureKind.HAND_EMPTY, f"the robot's hand is empty (it does not hold "
+                       f"{name})")
             return False
         return True
 
+    def _real_support(self, name: str, believed: EntityState) -> EntityState | None:
+        """The real surface or container where ``name`` is believed to be, within reach."""
+        real = _resolve(self.world, believed, items=False, gate=SUPPORT_GATE)
+        if real is None or _real_distance(self.world, real.name) > ARM_REACH:
+            self._fail(FailureKind.OBJECT_MISSING,
+                       f"the robot sees nothing within reach where {name} was believed to be")
+            return None
+        return real
+
+    def _saw(self, real: EntityState) -> None:
+        self.observed.append(_observation(self.world, real))
+
+
+def _observation(world: World, e: EntityState) -> Detection:
+    """A close-range detection of a real thing (the robot sees what it grasps or where it
+    puts something)."""
+    from .sensors import _detection
+
+    return _detection(world.sensor_view(), e.name, e.cls, 1.0, e.center, e.size, e.heading,
+                      e.properties)
+
 
 class Pick(_Timed):
-    """``pick(Object, Support)``: take an object lying on a support (or ``floor``)."""
+    """``pick(Object, Support)``: grasp the object of the believed class lying where it
+    is believed to be, on a support (or ``floor``)."""
 
     action_name = "pick"
 
     def _check(self) -> bool:
         obj, support = self.args
-        if not (self._need_item(obj) and self._need_support(support)):
+        b = self._need_item(obj)
+        if b is None:
             return False
-        e = self.world.entity(obj)
-        if support == "floor":
-            if e.on or e.in_ or e.held_by:
-                return self._no(FailureKind.OBJECT_MISSING, f"{obj} is not on the floor")
-        elif e.on != support:
-            where = _where(e)
+        sup = self._need_support(support)
+        if sup is None:
+            return False
+        if not (self._need_hand_empty() and self._need_near(obj)):
+            return False
+        real = _resolve(self.world, b, items=True, cls=b.cls)
+        if real is not None and real.in_ is not None:
+            real = None
+        if real is not None and _real_distance(self.world, real.name) > ARM_REACH:
+            real = None
+        if real is None:
             return self._no(FailureKind.OBJECT_MISSING,
-                                   f"{obj} is not on {support} (it is {where})")
-        return self._need_hand_empty() and self._need_near(obj)
+                            f"no {b.cls} within reach where {obj} was believed to be")
+        if support == "floor":
+            if real.on or real.held_by:
+                return self._no(FailureKind.OBJECT_MISSING, f"the {b.cls} there is not on "
+                                "the floor")
+        elif isinstance(sup, EntityState):
+            real_sup = _resolve(self.world, sup, items=False, gate=SUPPORT_GATE)
+            if real_sup is None or real.on != real_sup.name:
+                return self._no(FailureKind.OBJECT_MISSING,
+                                f"no {b.cls} seen on {support}")
+        self._real = real
+        return True
 
     def _effect(self) -> None:
-        self.world.move(self.args[0], held_by="robot")
+        self._saw(self._real)
+        self.world.move(self._real.name, held_by="robot")
 
 
 class Place(_Timed):
-    """``place(Object, Support)``: put the held object on a support near the robot."""
+    """``place(Object, Support)``: put the held object on the real surface where the
+    support is believed to be."""
 
     action_name = "place"
 
     def _check(self) -> bool:
         obj, support = self.args
-        if not (self._need_holding(obj) and self._need_support(support)):
+        if not self._need_holding(obj):
+            return False
+        sup = self._need_support(support)
+        if sup is None:
             return False
         if support == "floor":
             return True
         if support == obj:
             return self._no(FailureKind.BAD_TARGET, "an object cannot go on itself")
-        return self._need_near(support)
+        if not self._need_near(support):
+            return False
+        assert isinstance(sup, EntityState)
+        real = self._real_support(support, sup)
+        if real is None:
+            return False
+        if real.name == self.world.robot.holding:
+            return self._no(FailureKind.BAD_TARGET, "an object cannot go on itself")
+        self._real = real
+        return True
 
     def _effect(self) -> None:
-        obj, support = self.args
+        support = self.args[1]
+        held = self.world.robot.holding
+        assert held is not None
         x, y, h = self.world.robot_pose()
         if support == "floor":
             r = math.radians(h)
             off = self.world.robot_radius + 0.15
-            self.world.move(obj, center=(x + off * math.cos(r), y + off * math.sin(r)))
+            self.world.move(held, center=(x + off * math.cos(r), y + off * math.sin(r)))
         else:
-            self.world.move(obj, on=support, near=(x, y))
+            self._saw(self._real)
+            self.world.move(held, on=self._real.name, near=(x, y))
 
 
 class TakeOut(_Timed):
-    """``take_out(Object, Container)``: take an object out of a container."""
+    """``take_out(Object, Container)``: take an object of the believed class out of the
+    real container where the container is believed to be."""
 
     action_name = "take_out"
 
     def _check(self) -> bool:
         obj, cont = self.args
-        if not (self._need_item(obj) and self._need_container(cont)):
+        b = self._need_item(obj)
+        if b is None:
             return False
-        e = self.world.entity(obj)
-        if e.in_ != cont:
-            return self._no(FailureKind.OBJECT_MISSING,
-                                   f"{obj} is not in {cont} (it is {_where(e)})")
-        return self._need_hand_empty() and self._need_near(cont)
+        c = self._need_container(cont)
+        if c is None:
+            return False
+        real_c = _resolve(self.world, c, items=False, gate=SUPPORT_GATE)
+        inside = [self.world.entity(n) for n in self.world.contents(real_c.name)] if real_c else []
+        inside = [e for e in inside if e.in_ == (real_c.name if real_c else None)
+                  and e.cls == b.cls]
+        if not inside:
+            return self._no(FailureKind.OBJECT_MISSING, f"no {b.cls} seen in {cont}")
+        if not (self._need_hand_empty() and self._need_near(cont)):
+            return False
+        assert real_c is not None
+        if _real_distance(self.world, real_c.name) > ARM_REACH:
+            return self._no(FailureKind.NOT_NEAR, f"{cont} is out of the arm's reach")
+        self._real = min(inside, key=lambda e: (Point(e.center).distance(Point(b.center)),
+                                                e.name))
+        return True
 
     def _effect(self) -> None:
-        self.world.move(self.args[0], held_by="robot")
+        self._saw(self._real)
+        self.world.move(self._real.name, held_by="robot")
 
 
 class PutIn(_Timed):
-    """``put_in(Object, Container)``: put the held object into a container."""
+    """``put_in(Object, Container)``: put the held object into the real container where
+    the container is believed to be."""
 
     action_name = "put_in"
 
     def _check(self) -> bool:
         obj, cont = self.args
-        if not (self._need_holding(obj) and self._need_container(cont)):
+        if not self._need_holding(obj):
+            return False
+        c = self._need_container(cont)
+        if c is None:
             return False
         if obj == cont:
             return self._no(FailureKind.BAD_TARGET, "an object cannot go in itself")
-        return self._need_near(cont)
+        if not self._need_near(cont):
+            return False
+        real = self._real_support(cont, c)
+        if real is None:
+            return False
+        if real.name == self.world.robot.holding:
+            return self._no(FailureKind.BAD_TARGET, "an object cannot go in itself")
+        if not real.is_container:
+            return self._no(FailureKind.NOT_A_CONTAINER,
+                            f"what the robot finds where {cont} was believed to be cannot "
+                            "hold objects")
+        self._real = real
+        return True
 
     def _effect(self) -> None:
-        self.world.move(self.args[0], in_=self.args[1])
-
-
-def _where(e: Any) -> str:
-    if e.on:
-        return f"on {e.on}"
-    if e.in_:
-        return f"in {e.in_}"
-    if e.held_by:
-        return f"held by {e.held_by}"
-    return "on the floor"
+        held = self.world.robot.holding
+        assert held is not None
+        self._saw(self._real)
+        self.world.move(held, in_=self._real.name)
 
 
 class Search(_Navigate):
-    """``search(Object, Place)``: go to the place, look around with the camera, succeed
-    when an object of the object's class is seen at the place (``found`` keeps the
-    detection); fail with NOT_FOUND when it is not seen there.
+    """``search(Object, Place)``: go to where the place is believed to be, look around
+    with the camera, succeed when an object of the object's class is seen at the believed
+    place (``found`` keeps the detection); fail with NOT_FOUND when it is not seen there.
 
     A room (an area) is searched by a full turn from a free spot near its centre, then by
-    visiting the candidate spots in it -- the furniture inside, nearest first -- and
-    looking at each. Inside a container the robot looks in (the contents are seen with the
-    camera's detection rate). Option ``object_class`` names the class of an object the
-    world does not know.
+    visiting the candidate spots in it -- the furniture believed inside, nearest first --
+    and looking at each. Inside a container the robot looks in (the contents are seen
+    with the camera's detection rate). Option ``object_class`` names the class of an
+    object the robot does not know yet.
     """
 
     action_name = "search"
@@ -596,25 +856,33 @@ class Search(_Navigate):
 
     def _begin(self) -> None:
         obj, place = self.args
-        self.found = None
+        self.found: Detection | None = None
         self.visited: list[str] = []
         self._obj, self._place = obj, place
         if not self._require(place):
             return
         cls = self.options.get("object_class")
-        if cls is None and self.world.has(obj):
-            cls = self.world.entity_class(obj)
+        believed = self.beliefs.entities.get(obj)
+        if cls is None and believed is not None:
+            cls = believed.cls
         self._cls = cls
-        self._is_area = self.world.kind(place) in (EntityKind.AREA, EntityKind.DOOR)
+        pb = self.beliefs.entities.get(place)
+        self._is_area = pb is not None and pb.kind in (EntityKind.AREA, EntityKind.DOOR)
         if self._is_area:
-            room = self.world.footprint(place)
+            assert pb is not None
+            room = pb.footprint
             rx, ry, _ = self.world.robot_pose()
-            spots = [n for n, e in self.world.entities.items()
+            spots = [n for n, e in self.beliefs.entities.items()
                      if e.kind == EntityKind.FURNITURE and room.contains(Point(e.center))]
-            self._spots = [place] + _nearest_first(self.world, spots, (rx, ry))
+            self._spots = [place] + _nearest_first(self.beliefs, spots, (rx, ry))
         else:
             self._spots = [place]
         self._next_spot()
+
+    def _region(self) -> Any:
+        b = self._belief(self._place)
+        assert b is not None
+        return b.footprint if self._is_area else b.footprint.buffer(0.3)
 
     def _next_spot(self) -> None:
         """Head for the next candidate spot (skipping unreachable ones)."""
@@ -623,10 +891,12 @@ class Search(_Navigate):
             self.visited.append(spot)
             self._spot = spot
             sweep = spot == self._place and self._is_area
-            if sweep and self.world.holds(f"at(robot, {spot})"):
-                self._phase = "look"
-                self._start_look()
-                return
+            if sweep:
+                x, y, _ = self.world.robot_pose()
+                if self._region().covers(Point(x, y)):
+                    self._phase = "look"
+                    self._start_look()
+                    return
             if not sweep and self._near(spot):
                 self._phase = "look"
                 self._start_look()
@@ -634,9 +904,10 @@ class Search(_Navigate):
             self._target = spot
             self._purpose = "search"
             self._driver = _Driver(self.world)
-            self._planned_at = self.world.position(spot)
+            self._planned_at = _believed_xy(self.beliefs, spot)
             self._since_retarget = 0.0
-            goal = _goal_pose(self.world, "search", (self._obj, spot), spot, self.affordances)
+            goal = _goal_pose(self.world, "search", (self._obj, spot), spot, self.affordances,
+                              self.beliefs)
             if goal is not None and self._driver.plan(goal):
                 self._phase = "go"
                 return
@@ -648,32 +919,28 @@ class Search(_Navigate):
             face = h
             offsets = [0, 45, 90, 135, 180, 225, 270, 315]
         else:
-            px, py = self.world.position(self._spot)
+            px, py = _believed_xy(self.beliefs, self._spot) or (x, y)
             face = math.degrees(math.atan2(py - y, px - x))
             offsets = [0, -35, 35]
         self._headings = [wrap_degrees(face + o) for o in offsets]
         self._frame_clock = 0.0
 
     def _matches(self) -> bool:
+        region = self._region()
+        seen = self.world.camera()
+        pb = self.beliefs.entities.get(self._place)
+        if (not self._is_area and pb is not None and pb.is_container
+                and self._near(self._place)):
+            real = _resolve(self.world, pb, items=False, gate=SUPPORT_GATE)
+            if real is not None and _real_distance(self.world, real.name) <= ARM_REACH:
+                seen = seen + self.world.look_into(real.name)
+        self.observed.extend(seen)
         if self._cls is None:
             return False
-        region = self.world.footprint(self._place)
-        if not self._is_area:
-            region = region.buffer(0.3)
-        for det in self.world.camera():
+        for det in seen:
             if det.cls == self._cls and region.covers(Point(det.center)):
                 self.found = det
                 return True
-        if (not self._is_area and self.world.kind(self._place) != "person"
-                and self._near(self._place) and self.world.entity(self._place).is_container):
-            for name in self.world.contents(self._place):
-                e = self.world.entity(name)
-                if e.in_ == self._place and e.cls == self._cls:
-                    if self.world.rng.random() < self.world.sensors.detection_rate:
-                        from .sensors import Detection
-
-                        self.found = Detection(e.cls, e.center, e.size, e.heading, name)
-                        return True
         return False
 
     def _not_found(self) -> ActionStatus:
@@ -718,16 +985,20 @@ class Search(_Navigate):
             self._driver.plan(self._driver.goal)
 
 
-def _nearest_first(world: World, names: list[str], start: tuple[float, float]) -> list[str]:
-    """A greedy nearest-neighbour tour of the named places from ``start``."""
+def _nearest_first(beliefs: Beliefs, names: list[str], start: tuple[float, float]) -> list[str]:
+    """A greedy nearest-neighbour tour of the named (believed) places from ``start``."""
     left = sorted(names)
     out: list[str] = []
     here = start
+
+    def xy(n: str) -> tuple[float, float]:
+        return _believed_xy(beliefs, n) or here
+
     while left:
-        nxt = min(left, key=lambda n: (math.dist(here, world.position(n)), n))
+        nxt = min(left, key=lambda n: (math.dist(here, xy(n)), n))
         out.append(nxt)
         left.remove(nxt)
-        here = world.position(nxt)
+        here = xy(nxt)
     return out
 
 
@@ -739,14 +1010,17 @@ class _Exchange(_Navigate):
     def _precheck(self) -> bool:
         raise NotImplementedError
 
-    def _effect(self) -> None:
+    def _ready(self, person: PersonState) -> bool:
+        return True
+
+    def _effect(self, person: PersonState) -> None:
         raise NotImplementedError
 
     def _begin(self) -> None:
         obj, person = self.args
         if not self._require(person):
             return
-        if self.world.kind(person) != "person":
+        if person not in self.beliefs.people:
             self._fail(FailureKind.BAD_TARGET, f"{person} is not a person")
             return
         if not self._precheck():
@@ -758,7 +1032,7 @@ class _Exchange(_Navigate):
 
     def _tick(self, dt: float) -> ActionStatus:
         person = self.args[1]
-        if not self.world.has(person):
+        if person not in self.beliefs.people:
             return self._fail(FailureKind.UNKNOWN_TARGET, f"{person} is gone")
         if not self._precheck():
             return self.status
@@ -771,13 +1045,19 @@ class _Exchange(_Navigate):
             self._phase = "approach"
             self._start_nav(person, self.action_name)
             return self.status
+        real = _person_in_front(self.world, person)
+        if real is None:
+            return self._fail(FailureKind.OBJECT_MISSING,
+                              f"nobody is where {person} was believed to be")
+        if not self._ready(real):
+            return self.status
         # Face the person while waiting and passing.
         x, y, h = self.world.robot_pose()
-        px, py = self.world.position(person)
+        px, py = real.pose[0], real.pose[1]
         err = wrap_degrees(math.degrees(math.atan2(py - y, px - x)) - h)
         self.world.command_robot(0.0, 0.0, max(-1.5, min(1.5, math.radians(err) * 3)))
         if self._phase == "wait":
-            if self.world.people[person].attention:
+            if real.attention:
                 self._phase = "transfer"
             else:
                 self._waited += dt
@@ -789,7 +1069,7 @@ class _Exchange(_Navigate):
         self._transfer -= dt
         if self._transfer > 1e-9:
             return ActionStatus.RUNNING
-        self._effect()
+        self._effect(real)
         return self._succeed()
 
 
@@ -799,49 +1079,52 @@ class Handover(_Exchange):
     action_name = "handover"
 
     def _precheck(self) -> bool:
-        obj = self.args[0]
-        held = self.world.robot.holding
-        if held != obj:
-            what = f"holds {held}" if held else "is empty"
-            self._fail(FailureKind.HAND_EMPTY, f"the robot does not hold {obj} (its hand "
-                       f"{what})")
+        if self.world.robot.holding is None:
+            self._fail(FailureKind.HAND_EMPTY, f"the robot's hand is empty (it does not hold "
+                       f"{self.args[0]})")
             return False
         return True
 
-    def _effect(self) -> None:
-        self.world.move(self.args[0], held_by=self.args[1])
+    def _effect(self, person: PersonState) -> None:
+        held = self.world.robot.holding
+        assert held is not None
+        self.world.move(held, held_by=person.name)
 
 
 class Receive(_Exchange):
-    """``receive(Object, Person)``: take an object a person holds."""
+    """``receive(Object, Person)``: take the object a person holds out to the robot."""
 
     action_name = "receive"
 
     def _precheck(self) -> bool:
-        obj, person = self.args
-        if not self.world.has(obj):
-            self._fail(FailureKind.OBJECT_MISSING, f"{obj} is not in the world")
-            return False
-        e = self.world.entity(obj)
-        if e.held_by != person:
-            self._fail(FailureKind.OBJECT_MISSING, f"{person} does not hold {obj} "
-                       f"(it is {_where(e)})")
-            return False
-        held = self.world.robot.holding
-        if held is not None:
-            self._fail(FailureKind.HAND_FULL, f"the robot's hand already holds {held}")
+        if self.world.robot.holding is not None:
+            self._fail(FailureKind.HAND_FULL, "the robot's hand is not empty")
             return False
         return True
 
-    def _effect(self) -> None:
-        self.world.move(self.args[0], held_by="robot")
+    def _ready(self, person: PersonState) -> bool:
+        held = [n for n in self.world.contents(person.name)
+                if self.world.entity(n).held_by == person.name]
+        if not held:
+            self._fail(FailureKind.OBJECT_MISSING, f"{person.name} holds nothing")
+            return False
+        self._real = held[0]
+        return True
+
+    def _effect(self, person: PersonState) -> None:
+        self._saw(self.world.entity(self._real))
+        self.world.move(self._real, held_by="robot")
+
+    def _saw(self, real: EntityState) -> None:
+        self.observed.append(_observation(self.world, real))
 
 
 class Follow(SituatedAction):
     """``follow(Person)``: keep the follower pose -- ``distance`` metres (default 1.0)
     behind the person, facing them -- for ``duration`` seconds (default 10), then succeed.
 
-    The follower pose comes from ``affordances.best_pose(world, "follow", (person,))``
+    The person is the tracked one of ``beliefs``; the follower pose comes from
+    ``affordances.best_pose(world, "follow", (person,), beliefs)``
     when given (thesis 5.3, Fig. 5.4). Fails with PERSON_LOST when no pose near the person
     is reachable for ``lost_timeout`` seconds (default 10).
     """
@@ -852,7 +1135,7 @@ class Follow(SituatedAction):
         (person,) = self.args
         if not self._require(person):
             return
-        if self.world.kind(person) != "person":
+        if person not in self.beliefs.people:
             self._fail(FailureKind.BAD_TARGET, f"{person} is not a person")
             return
         self.duration = float(self.options.get("duration", 10.0))
@@ -866,10 +1149,12 @@ class Follow(SituatedAction):
     def follower_pose(self) -> Pose | None:
         """The pose the robot should keep now (None when no reachable one)."""
         person = self.args[0]
-        p = self.world.people[person]
+        p = self.beliefs.people.get(person)
+        if p is None:
+            return None
         best = getattr(self.affordances, "best_pose", None) if self.affordances else None
         if best is not None:
-            pose = best(self.world, "follow", self.args)
+            pose = best(self.world, "follow", self.args, self.beliefs)
             if pose is not None:
                 snapped = _snap(self.world, pose, 0.5)
                 if snapped is not None:
@@ -886,7 +1171,7 @@ class Follow(SituatedAction):
 
     def _tick(self, dt: float) -> ActionStatus:
         person = self.args[0]
-        if not self.world.has(person):
+        if person not in self.beliefs.people:
             return self._fail(FailureKind.PERSON_LOST, f"{person} is gone")
         if self.elapsed >= self.duration:
             return self._succeed()
@@ -934,14 +1219,16 @@ ACTIONS: dict[str, tuple[Callable[..., SituatedAction], int]] = {
 
 
 def make_action(world: World, name: str, args: Sequence[str] = (), *, affordances: Any = None,
-                **options: Any) -> SituatedAction:
+                beliefs: Beliefs | None = None, **options: Any) -> SituatedAction:
     """The situated action for a plan step, e.g. ``make_action(w, "goto", ("platform_a",))``.
 
     ``name`` may also be the whole call ``"goto(platform_a)"`` with no ``args``.
+    ``beliefs`` is what the robot believes of the named things (default: the world's own
+    state, :class:`WorldBeliefs`).
     ``options`` tune an action (``duration`` of follow or of a manipulation,
     ``attention_timeout``, ``object_class`` for search). Raises
     :class:`~sim2d.errors.UnknownActionError` for a name outside the vocabulary or a
-    wrong number of arguments; names unknown to the world make the action fail cleanly.
+    wrong number of arguments; names the beliefs do not know make the action fail cleanly.
     """
     if "(" in name and not args:
         head, _, rest = name.partition("(")
@@ -955,7 +1242,8 @@ def make_action(world: World, name: str, args: Sequence[str] = (), *, affordance
     if len(args) != arity:
         raise UnknownActionError(f"{name} takes {arity} argument(s), got {len(args)}: "
                                  f"{tuple(args)!r}")
-    return cls(world, tuple(str(a) for a in args), affordances=affordances, **options)
+    return cls(world, tuple(str(a) for a in args), affordances=affordances, beliefs=beliefs,
+               **options)
 
 
 def run_action(world: World, action: Any, max_time: float,

@@ -40,6 +40,9 @@ from shapely.ops import polygonize, unary_union
 
 from . import sensors as _sensors
 from .bodies import (
+    CATEGORY_PERSON,
+    CATEGORY_ROBOT,
+    CATEGORY_STATIC,
     PERSON_RADIUS,
     EntityState,
     PersonState,
@@ -90,6 +93,8 @@ NAV_MARGIN = 0.03
 PERSON_CLEARANCE = 0.15
 """Clearance (metres) kept between the robot's edge and a person's when planning."""
 
+_OCCLUDERS = pymunk.ShapeFilter(mask=CATEGORY_STATIC | CATEGORY_PERSON)
+_LASER = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ CATEGORY_ROBOT)
 _FACT_RE = re.compile(r"^\s*([a-z][a-z0-9_]*)\s*\(\s*(.*?)\s*\)\s*$")
 _NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 
@@ -185,6 +190,10 @@ class World:
         self._known_area = unary_union(rings) if rings else None
         self.seed = int(seed)
         self._grid_cache: dict[tuple[float, frozenset[str]], OccupancyGrid] = {}
+        # The evaluation record: detection id -> entity really seen (None: a false alarm).
+        # Outside the snapshots so that ids stay unique over restores.
+        self._detections: dict[int, str | None] = {}
+        self._detection_count = 0
         self._blocked_cache: dict[tuple[float, float, frozenset[str]], np.ndarray] = {}
         self._build(self.seed)
 
@@ -942,29 +951,7 @@ class World:
         """
         if not self.has(name) or name == "robot":
             return None
-        grid, blocked = self.navigation_mask(resolution)
-        reach = self.reachable_mask(blocked, grid)
-
-        def ok(x: float, y: float) -> bool:
-            r, c = grid.world_to_cell(x, y)
-            return grid.inside(r, c) and bool(reach[r, c])
-
         kind = self.kind(name)
-        if kind in (EntityKind.AREA, EntityKind.DOOR):
-            fp = self._footprint(name)
-            cx, cy = self.position(name)
-            rows, cols = blocked.shape
-            ys = (np.arange(rows) + 0.5) * grid.resolution
-            xs = (np.arange(cols) + 0.5) * grid.resolution
-            gx, gy = np.meshgrid(xs, ys)
-            inside = shapely.contains_xy(fp, gx, gy) & reach
-            if not inside.any():
-                return None
-            d2 = (gx - cx) ** 2 + (gy - cy) ** 2
-            d2[~inside] = np.inf
-            r, c = np.unravel_index(int(np.argmin(d2)), d2.shape)
-            x, y = grid.cell_to_world(int(r), int(c))
-            return (x, y, self.robot_pose()[2])
         target_fp = self._footprint(name)
         anchor = self.position(name)
         body_fp = target_fp
@@ -982,11 +969,51 @@ class World:
         elif pl is not None and pl.relation == "held_by" and pl.target != "robot":
             holder = pl.target or name
             return self.reachable_pose_near(holder, standoff=standoff, resolution=resolution)
+        return self.reachable_pose_at(target_fp, anchor, heading, kind=kind, body=body_fp,
+                                      line=self._wall_geoms.get(name), standoff=standoff,
+                                      resolution=resolution)
+
+    def reachable_pose_at(self, footprint: shapely.Geometry, anchor: Sequence[float],
+                          heading: float | None, *, kind: str = EntityKind.FURNITURE,
+                          body: shapely.Geometry | None = None,
+                          line: LineString | None = None, standoff: float = 0.45,
+                          resolution: float = 0.05) -> Pose | None:
+        """A collision-free pose the robot can reach near a thing of the given geometry,
+        facing it (the geometric core of :meth:`reachable_pose_near`).
+
+        The geometry is whatever the caller believes: ``footprint`` and ``anchor`` (its
+        centre), ``heading`` its front normal (None: approach from the robot's side),
+        ``body`` the footprint to stand clear of (an item's support with it), ``line`` a
+        wall's centre line. The world only says which cells are free and reachable.
+        """
+        grid, blocked = self.navigation_mask(resolution)
+        reach = self.reachable_mask(blocked, grid)
+
+        def ok(x: float, y: float) -> bool:
+            r, c = grid.world_to_cell(x, y)
+            return grid.inside(r, c) and bool(reach[r, c])
+
+        if kind in (EntityKind.AREA, EntityKind.DOOR):
+            cx, cy = float(anchor[0]), float(anchor[1])
+            rows, cols = blocked.shape
+            ys = (np.arange(rows) + 0.5) * grid.resolution
+            xs = (np.arange(cols) + 0.5) * grid.resolution
+            gx, gy = np.meshgrid(xs, ys)
+            inside = shapely.contains_xy(footprint, gx, gy) & reach
+            if not inside.any():
+                return None
+            d2 = (gx - cx) ** 2 + (gy - cy) ** 2
+            d2[~inside] = np.inf
+            r, c = np.unravel_index(int(np.argmin(d2)), d2.shape)
+            x, y = grid.cell_to_world(int(r), int(c))
+            return (x, y, self.robot_pose()[2])
+        target_fp = footprint
+        body_fp = footprint if body is None else body
+        anchor = (float(anchor[0]), float(anchor[1]))
         if kind == "person":
             standoff = max(standoff, 0.6)
-        if kind == EntityKind.WALL:
+        if line is not None:
             rx, ry, _ = self.robot_pose()
-            line = self._wall_geoms[name]
             p = line.interpolate(line.project(Point(rx, ry)))
             anchor = (p.x, p.y)
             heading = None
@@ -1027,27 +1054,70 @@ class World:
             return rng
         return np.random.default_rng(rng)
 
+    def sensor_view(self) -> _sensors.SensorView:
+        """The plain state the sensors read now (entities, people, robot pose, the sensor
+        model, occlusion and ray queries, and the evaluation record of detections)."""
+        space = self._space
+
+        def occluders(a: tuple[float, float], b: tuple[float, float]) -> set[str | None]:
+            return {getattr(hit.shape, "sim_name", None)
+                    for hit in space.segment_query(a, b, 0.0, _OCCLUDERS)}
+
+        def ray(a: tuple[float, float], b: tuple[float, float]) -> float | None:
+            hit = space.segment_query_first(a, b, 0.0, _LASER)
+            return None if hit is None else float(hit.alpha)
+
+        contents = {}
+        for name, p in self._plain.placements.items():
+            if p.target is not None and name not in self._plain.removed:
+                contents.setdefault(p.target, []).append(name)
+        return _sensors.SensorView(self.robot_pose(), self.entities, self.people, self.sensors,
+                                   occluders, ray, self._record_detection,
+                                   {k: tuple(v) for k, v in contents.items()})
+
+    def _record_detection(self, truth: str | None) -> int:
+        self._detection_count += 1
+        self._detections[self._detection_count] = truth
+        return self._detection_count
+
+    def truth_of(self, detection: _sensors.Detection | int) -> str | None:
+        """Which entity (or person) a detection really came from, None for a false alarm.
+
+        This is the evaluation record of the simulator: only the scenario runner and the
+        experiments read it; the robot's perception, beliefs and actions never do (they
+        get detections, which name nothing). Raises KeyError for an id this world never
+        issued.
+        """
+        key = detection if isinstance(detection, int) else detection.id
+        return self._detections[key]
+
     def camera(self, rng: np.random.Generator | int | None = None) -> list[_sensors.Detection]:
         """Objects the camera recognises now (field of view, range, occlusion, noise)."""
-        return _sensors.camera(self, self._rng(rng))
+        return _sensors.camera(self.sensor_view(), self._rng(rng))
+
+    def look_into(self, container: str,
+                  rng: np.random.Generator | int | None = None) -> list[_sensors.Detection]:
+        """What the camera sees looking into ``container`` from close by."""
+        return _sensors.look_into(self.sensor_view(), container, self._rng(rng))
 
     def laser_scan(self, rng: np.random.Generator | int | None = None) -> _sensors.LaserScan:
         """A laser range scan from the robot's centre (pymunk ray casts)."""
-        return _sensors.laser_scan(self, self._rng(rng))
+        return _sensors.laser_scan(self.sensor_view(), self._rng(rng))
 
     def pointer_spot(self, target: str | Sequence[float],
                      rng: np.random.Generator | int | None = None) -> tuple[float, float]:
         """Where the laser-pointer spot lands when a person points at ``target``."""
-        return _sensors.pointer_spot(self, target, self._rng(rng))
+        return _sensors.pointer_spot(self.sensor_view(), target, self._rng(rng))
 
     def segment_at(self, xy: Sequence[float],
                    rng: np.random.Generator | int | None = None) -> _sensors.Detection | None:
         """The object segmented under a laser spot (Alg. 2 visual processing), or None."""
-        return _sensors.segment_at(self, xy, None if rng is None else self._rng(rng))
+        return _sensors.segment_at(self.sensor_view(), xy,
+                                   None if rng is None else self._rng(rng))
 
     def speech(self, text: str, rng: np.random.Generator | int | None = None) -> str:
         """``text`` as recognised by speech recognition (word errors at the sensor's WER)."""
-        return _sensors.speech(self, text, self._rng(rng))
+        return _sensors.speech(self.sensor_view(), text, self._rng(rng))
 
     @property
     def rng(self) -> np.random.Generator:

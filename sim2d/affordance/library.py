@@ -190,9 +190,14 @@ class AffordanceLibrary:
         except KeyError:
             raise AffordanceKeyError(f"no affordance model named {name!r}") from None
 
-    def choose(self, world: Any, action_name: str, args: Sequence[str]) -> PoseChoice:
-        """The greedy policy's choice for ``action_name(args)`` in ``world`` (a status, a pose)."""
-        binding, state, status, reason = target_state(world, action_name, tuple(args))
+    def choose(self, world: Any, action_name: str, args: Sequence[str],
+               beliefs: Any = None) -> PoseChoice:
+        """The greedy policy's choice for ``action_name(args)`` in ``world`` (a status, a pose).
+
+        The target frame is taken from ``beliefs`` (the believed geometry; default the
+        world's own), the free space from the world's map.
+        """
+        binding, state, status, reason = target_state(world, action_name, tuple(args), beliefs)
         if state is None or binding is None:
             return PoseChoice(status, reason=reason)
         model = self.models.get(binding.model)
@@ -205,7 +210,7 @@ class AffordanceLibrary:
         return choose_pose(model, state, grid, mask, min_relative=self.min_relative)
 
     def best_pose(
-        self, world: Any, action_name: str, args: Sequence[str]
+        self, world: Any, action_name: str, args: Sequence[str], beliefs: Any = None
     ) -> tuple[float, float, float] | None:
         """``(x, y, heading_deg)`` that maximises the action's affordance, or None.
 
@@ -213,7 +218,7 @@ class AffordanceLibrary:
         model serves this action or target (then the action uses its default behaviour);
         :meth:`choose` says which.
         """
-        return self.choose(world, action_name, args).pose
+        return self.choose(world, action_name, args, beliefs).pose
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON-safe data: every model's parameters and the policy settings."""

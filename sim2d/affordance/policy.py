@@ -8,7 +8,9 @@ from where it stands are masked out using the world's occupancy grid (:func:`fre
 and the best remaining cell, with the heading the model finds most typical there, is the
 goal (:func:`choose_pose`). The world's navigation then drives the shortest path to it.
 
-Every target is reduced to a frame (:func:`target_frame`): the front face of furniture, the
+Every target is reduced to a frame (:func:`target_frame`), computed on the geometry the
+caller believes (the robot's semantic map, not the simulator's truth): the front face of
+furniture, the
 point of a support's front face in line with an item to pick, a person's pose (their walking
 direction when they move), so one model serves every target.
 """
@@ -163,10 +165,10 @@ def _person_frame(person: Any) -> tuple[Pose, tuple[float, ...]]:
     return Pose(x, y, heading), (speed,)
 
 
-def _item_frame(world: Any, item: Any, robot_xy: Sequence[float]) -> Pose | None:
+def _item_frame(entities: Mapping[str, Any], item: Any, robot_xy: Sequence[float]) -> Pose | None:
     support_name = item.on or item.in_
-    if support_name is not None and support_name in world.entities:
-        support = world.entities[support_name]
+    if support_name is not None and support_name in entities:
+        support = entities[support_name]
         face = front_frame(support, robot_xy)
         h = math.radians(face.heading_deg)
         tx, ty = -math.sin(h), math.cos(h)
@@ -180,12 +182,14 @@ def _item_frame(world: Any, item: Any, robot_xy: Sequence[float]) -> Pose | None
 
 
 def target_frame(
-    world: Any, action_name: str, args: Sequence[str]
+    world: Any, action_name: str, args: Sequence[str], beliefs: Any = None
 ) -> tuple[ActionBinding | None, Pose | None, tuple[float, ...], ChoiceStatus, str | None]:
     """The binding, target frame and descriptor features for an action, or why there are none.
 
-    Returns ``(binding, frame, features, status, reason)`` with ``status`` FOUND when a frame
-    exists.
+    The target's geometry is read from ``beliefs`` (anything with ``entities`` and
+    ``people`` mappings: the robot's semantic map, thesis 6.2.2) and, without it, from
+    ``world`` itself; the robot's own pose always from ``world``. Returns
+    ``(binding, frame, features, status, reason)`` with ``status`` FOUND when a frame exists.
     """
     binding = ACTION_BINDINGS.get(action_name)
     if binding is None:
@@ -196,8 +200,9 @@ def target_frame(
         )
     name = args[binding.argument]
     robot_xy = tuple(float(v) for v in world.robot.pose[:2])
-    people = getattr(world, "people", {})
-    entities = getattr(world, "entities", {})
+    scene = world if beliefs is None else beliefs
+    people = getattr(scene, "people", {})
+    entities = getattr(scene, "entities", {})
     if name in people:
         if binding.kind in (TargetKind.PERSON, TargetKind.PLACE):
             frame, feats = _person_frame(people[name])
@@ -215,7 +220,7 @@ def target_frame(
     if kind in ("area", "door", "wall"):
         return binding, None, (), ChoiceStatus.UNSUPPORTED, f"{name} is a {kind}: plain navigation"
     if binding.kind is TargetKind.ITEM or (binding.kind is TargetKind.PLACE and kind == "item"):
-        frame = _item_frame(world, entity, robot_xy)
+        frame = _item_frame(entities, entity, robot_xy)
         if frame is None:
             return binding, None, (), ChoiceStatus.UNSUPPORTED, f"{name} is held by someone"
         return ActionBinding("pick", binding.argument, TargetKind.ITEM), frame, (), (
@@ -225,10 +230,11 @@ def target_frame(
 
 
 def target_state(
-    world: Any, action_name: str, args: Sequence[str]
+    world: Any, action_name: str, args: Sequence[str], beliefs: Any = None
 ) -> tuple[ActionBinding | None, AffordanceState | None, ChoiceStatus, str | None]:
-    """The STA state s_t (target frame, robot pose, features) for an action in ``world``."""
-    binding, frame, feats, status, reason = target_frame(world, action_name, args)
+    """The STA state s_t (target frame, robot pose, features) for an action in ``world``,
+    the target as ``beliefs`` has it (see :func:`target_frame`)."""
+    binding, frame, feats, status, reason = target_frame(world, action_name, args, beliefs)
     if frame is None:
         return binding, None, status, reason
     robot = Pose(*(float(v) for v in world.robot.pose))

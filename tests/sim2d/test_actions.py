@@ -7,6 +7,7 @@ import math
 import pytest
 
 from sim2d import ActionStatus, FailureKind, World, make_action, run_action
+from sim2d.actions import StaticBeliefs
 from sim2d.errors import UnknownActionError
 
 from .worlds import SANDY_WORLD, sandy_world
@@ -94,7 +95,7 @@ def test_manipulations_fail_honestly(world):
     assert run(world, "goto", "platform_b")[1] is OK
     action, status, _ = run(world, "pick", "sd1", "platform_a")
     assert status is FAILED and action.failure is FailureKind.OBJECT_MISSING
-    assert "on platform_b" in action.failure_reason
+    assert "platform_a" in action.failure_reason and "platform_b" not in action.failure_reason
     action, status, _ = run(world, "place", "sd1", "platform_b")
     assert status is FAILED and action.failure is FailureKind.HAND_EMPTY
     world.move("box_1", held_by="robot")
@@ -110,7 +111,8 @@ def test_manipulations_fail_honestly(world):
 
 def test_pick_fails_when_the_object_vanishes_while_the_arm_moves(world):
     assert run(world, "goto", "platform_b")[1] is OK
-    action = make_action(world, "pick", ("sd1", "platform_b"))
+    believed = StaticBeliefs(world.entities, world.people)  # what the robot saw before
+    action = make_action(world, "pick", ("sd1", "platform_b"), beliefs=believed)
     action.start()
     assert action.step(0.1) is ActionStatus.RUNNING
     world.move("sd1", on="platform_a")
@@ -126,24 +128,28 @@ def test_exchanges_fail_cleanly(world):
     assert status is FAILED and action.failure is FailureKind.NO_ATTENTION
     assert world.holds("holding(robot, sd1)")
     action, status, _ = run(world, "receive", "hammer1", "daniele")
+    assert status is FAILED and action.failure is FailureKind.HAND_FULL
+    world.move("sd1", on="platform_b")
+    action, status, _ = run(world, "receive", "hammer1", "daniele")  # his hands are empty
     assert status is FAILED and action.failure is FailureKind.OBJECT_MISSING
+    assert action.failure_reason == "daniele holds nothing"
     action, status, _ = run(world, "handover", "sd1", "platform_a")
     assert status is FAILED and action.failure is FailureKind.BAD_TARGET
 
 
 def test_search_sees_the_object_or_fails_honestly(world):
     action, status, _ = run(world, "search", "sd1", "platform_b")
-    assert status is OK and action.found is not None and action.found.truth == "sd1"
+    assert status is OK and action.found is not None and world.truth_of(action.found) == "sd1"
     action, status, _ = run(world, "search", "sd1", "platform_a")
     assert status is FAILED and action.failure is FailureKind.NOT_FOUND
     assert action.failure_reason == "sd1 was not seen at platform_a"
     action, status, _ = run(world, "search", "hammer1", "box_1")  # looks inside the box
-    assert status is OK and action.found.truth == "hammer1"
+    assert status is OK and world.truth_of(action.found) == "hammer1"
     world.move("sd1", on="platform_c")  # in the lab, not in the kitchen
     action, status, _ = run(world, "search", "sd1", "kitchen")
     assert status is FAILED and action.failure is FailureKind.NOT_FOUND
     action, status, _ = run(world, "search", "sd1", "lab")
-    assert status is OK and action.found.truth == "sd1"
+    assert status is OK and world.truth_of(action.found) == "sd1"
 
 
 def test_follow_keeps_behind_the_walking_person(world):
@@ -193,7 +199,7 @@ class _FixedAffordance:
         self.pose = pose
         self.calls = []
 
-    def best_pose(self, world, action_name, args):
+    def best_pose(self, world, action_name, args, beliefs=None):
         self.calls.append((action_name, args))
         return self.pose
 
@@ -221,7 +227,7 @@ def test_search_a_room_visits_candidate_spots():
     world = World.from_dict(sandy_world(sensors={"camera_range": 2.0}), seed=0)
     world.move("sd1", on="platform_a")  # 2.3 m from the kitchen's centre: out of range
     action, status, _ = run(world, "search", "sd1", "kitchen", max_time=120)
-    assert status is OK and action.found.truth == "sd1"
+    assert status is OK and world.truth_of(action.found) == "sd1"
     assert action.visited == ["kitchen", "platform_a"]
     world.move("sd1", on="platform_c")
     action, status, _ = run(world, "search", "sd1", "kitchen", max_time=120)

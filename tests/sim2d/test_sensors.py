@@ -21,12 +21,12 @@ def _facing(world: World, name: str) -> None:
 def test_perfect_camera_sees_what_is_in_view_exactly():
     world = World.from_dict(SANDY_WORLD, seed=0)
     _facing(world, "platform_c")
-    dets = {d.truth: d for d in world.camera()}
+    dets = {world.truth_of(d): d for d in world.camera()}
     assert set(dets) == {"platform_c", "box_1"}  # hammer1 is inside the closed box
     assert dets["box_1"].cls == "box" and dets["box_1"].size == (0.3, 0.2)
     assert dets["box_1"].center == world.entity("box_1").center
     world.set_robot_pose((4.0, 3.0, 180.0))  # platform_c is behind the robot now
-    assert "platform_c" not in {d.truth for d in world.camera()}
+    assert "platform_c" not in {world.truth_of(d) for d in world.camera()}
 
 
 def test_camera_range_and_occlusion():
@@ -38,15 +38,15 @@ def test_camera_range_and_occlusion():
         {"name": "far_cup", "class": "cup", "center": [3.0, 0.3]},
     ]
     world = World.from_dict(w, seed=0)
-    seen = {d.truth for d in world.camera()}
+    seen = {world.truth_of(d) for d in world.camera()}
     assert "wall_block" in seen and "cup" not in seen  # occluded by the cabinet
     world.set_robot_pose((4.0, 3.0, -90))
-    assert "far_cup" in {d.truth for d in world.camera()}
+    assert "far_cup" in {world.truth_of(d) for d in world.camera()}
     world = World.from_dict(sandy_world(sensors={"camera_range": 2.0}), seed=0)
     world.set_robot_pose((4.0, 3.0, -90))
-    assert "daniele" in {d.truth for d in world.camera()}
+    assert "daniele" in {world.truth_of(d) for d in world.camera()}
     world.set_robot_pose((4.0, 4.4, -90))  # daniele is 3.4 m away now
-    assert "daniele" not in {d.truth for d in world.camera()}
+    assert "daniele" not in {world.truth_of(d) for d in world.camera()}
 
 
 def test_low_cost_camera_statistics_match_the_model():
@@ -57,11 +57,11 @@ def test_low_cost_camera_statistics_match_the_model():
     true_hits, false_alarms, rel_errors = 0, 0, []
     for _ in range(frames):
         for d in world.camera(rng):
-            if d.truth is None:
+            if world.truth_of(d) is None:
                 false_alarms += 1
             else:
                 true_hits += 1
-                real = world.entity(d.truth).size
+                real = world.entity(world.truth_of(d)).size
                 rel_errors.extend(abs(d.size[i] - real[i]) / real[i] for i in range(2))
     visible = 2 * frames  # platform_c and box_1
     assert true_hits / visible == pytest.approx(0.8, abs=0.03)
@@ -103,9 +103,9 @@ def test_pointer_spot_noise_and_segmentation():
     assert spots.std(axis=0) == pytest.approx((0.05, 0.05), abs=0.01)
     exact = World.from_dict(SANDY_WORLD, seed=0)
     seg = exact.segment_at(exact.pointer_spot("sd1"))
-    assert seg is not None and seg.truth == "sd1" and seg.cls == "slotted_screwdriver"
+    assert seg is not None and exact.truth_of(seg) == "sd1" and seg.cls == "slotted_screwdriver"
     seg = exact.segment_at((1.3, 5.3))  # on platform_a, away from any item
-    assert seg is not None and seg.truth == "platform_a"
+    assert seg is not None and exact.truth_of(seg) == "platform_a"
     assert exact.segment_at((2.0, 2.0)) is None
     assert exact.pointer_spot([2.5, 1.0]) == (2.5, 1.0)
 
