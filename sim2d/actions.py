@@ -931,9 +931,7 @@ class Search(_Navigate):
         pb = self.beliefs.entities.get(self._place)
         if (not self._is_area and pb is not None and pb.is_container
                 and self._near(self._place)):
-            real = _resolve(self.world, pb, items=False, gate=SUPPORT_GATE)
-            if real is not None and _real_distance(self.world, real.name) <= ARM_REACH:
-                seen = seen + self.world.look_into(real.name)
+            seen = seen + self.world.look_into(pb.center)
         self.observed.extend(seen)
         if self._cls is None:
             return False

@@ -37,7 +37,7 @@ from .errors import UnknownNameError
 from .worldfile import EntityKind, SensorModel
 
 __all__ = ["Detection", "LaserScan", "SensorView", "camera", "laser_scan", "pointer_spot",
-           "segment_at", "speech", "look_into", "COMMON_WORDS", "VISIBLE_PROPERTIES",
+           "segment_at", "speech", "look_into", "track_people", "COMMON_WORDS", "VISIBLE_PROPERTIES",
            "PERSON_SIZE"]
 
 COMMON_WORDS = ("the", "a", "on", "in", "to", "me", "bring", "take", "go", "put", "this",
@@ -237,9 +237,22 @@ def camera(view: SensorView, rng: np.random.Generator) -> list[Detection]:
     return out + false_alarms
 
 
-def look_into(view: SensorView, container: str, rng: np.random.Generator) -> list[Detection]:
-    """What the camera sees looking into a container from close by: each item directly in
-    it is detected with ``detection_rate`` (with the usual position and size noise)."""
+def look_into(view: SensorView, xy: Sequence[float], rng: np.random.Generator,
+              *, gate: float = 0.6) -> list[Detection]:
+    """What the camera sees looking into the container at ``xy`` from close by (the real
+    container nearest the point, within ``gate`` metres of its footprint): each item
+    directly in it is detected with ``detection_rate`` (with the usual noise)."""
+    p = Point(float(xy[0]), float(xy[1]))
+    best = None
+    for name, e in view.entities.items():
+        if not e.is_container:
+            continue
+        d = float(e.footprint.distance(p))
+        if d <= gate and (best is None or (d, name) < best):
+            best = (d, name)
+    if best is None:
+        return []
+    container = best[1]
     out = []
     for name in view.contents.get(container, ()):
         e = view.entities.get(name)
@@ -329,6 +342,21 @@ def segment_at(view: SensorView, xy: Sequence[float],
         size = _size_noise(size, view.model.size_error, rng)
         confidence = _confidence(rng, false_alarm=False)
     return _detection(view, e.name, e.cls, confidence, e.center, size, e.heading, e.properties)
+
+
+def track_people(view: SensorView, rng: np.random.Generator | None) -> dict[str, PersonState]:
+    """The people tracker: each person's name (the people Sandy works with wear a tag it
+    localises, or are recognised by face), pose with ``position_error`` per axis when a
+    generator is given, velocity, and whether they look at the robot (gaze detection)."""
+    out: dict[str, PersonState] = {}
+    e = view.model.position_error
+    for name, p in sorted(view.people.items()):
+        x, y, h = p.pose
+        if rng is not None and e > 0:
+            n = rng.normal(0.0, e, 2)
+            x, y = x + float(n[0]), y + float(n[1])
+        out[name] = PersonState(name, (float(x), float(y), float(h)), p.attention, p.velocity)
+    return out
 
 
 def _vocabulary(view: SensorView) -> list[str]:

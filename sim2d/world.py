@@ -1095,10 +1095,16 @@ class World:
         """Objects the camera recognises now (field of view, range, occlusion, noise)."""
         return _sensors.camera(self.sensor_view(), self._rng(rng))
 
-    def look_into(self, container: str,
+    def look_into(self, xy: Sequence[float],
                   rng: np.random.Generator | int | None = None) -> list[_sensors.Detection]:
-        """What the camera sees looking into ``container`` from close by."""
-        return _sensors.look_into(self.sensor_view(), container, self._rng(rng))
+        """What the camera sees looking into the container at ``xy`` from close by."""
+        return _sensors.look_into(self.sensor_view(), xy, self._rng(rng))
+
+    def track_people(self, rng: np.random.Generator | int | None = None
+                     ) -> dict[str, PersonState]:
+        """The people tracker's estimate of every person (name, pose, velocity, gaze);
+        exact without a generator."""
+        return _sensors.track_people(self.sensor_view(), None if rng is None else self._rng(rng))
 
     def laser_scan(self, rng: np.random.Generator | int | None = None) -> _sensors.LaserScan:
         """A laser range scan from the robot's centre (pymunk ray casts)."""
