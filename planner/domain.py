@@ -101,18 +101,21 @@ def _p(name: str, meaning: str, *parameters: tuple[str, str]) -> PredicateSpec:
 PREDICATES: dict[str, PredicateSpec] = {
     spec.name: spec
     for spec in (
-        _p("robot_at", "the robot is at place P", ("p", "place")),
+        _p("robot_at", "the robot is at (in front of) P", ("p", THING)),
         _p("on", "O lies on support S", ("o", THING), ("s", "place")),
-        _p("in", "O is inside container C", ("o", THING), ("c", "container")),
+        _p("in", "O is inside C (a container, or a room for furniture)", ("o", THING),
+           ("c", THING)),
         _p("holding", "the robot holds O", ("o", THING)),
         _p("hand_empty", "the robot holds nothing"),
         _p("held_by", "person P holds O", ("o", THING), ("p", "person")),
         _p("maybe_on", "S is a candidate support of O, not yet looked at", ("o", THING),
            ("s", "place")),
         _p("maybe_in", "C is a candidate container of O, not yet looked into", ("o", THING),
-           ("c", "container")),
+           ("c", THING)),
         _p("person_at", "person P stands near place L", ("p", "person"), ("l", "place")),
         _p("followed", "the robot has followed person P", ("p", "person")),
+        _p("portable", "O can be picked up and carried (capability)", ("o", THING)),
+        _p("can_contain", "things can be put into C (capability)", ("c", THING)),
     )
 }
 """The predicates of the domain (docs/contracts.md); snapshot facts use these names."""
@@ -128,40 +131,41 @@ def _a(name: str, parameters: Sequence[tuple[str, str]], pre: Sequence[Literal],
 ACTIONS: dict[str, ActionSpec] = {
     spec.name: spec
     for spec in (
-        _a("goto", [("from", "place"), ("to", "place")],
+        _a("goto", [("from", THING), ("to", THING)],
            [("robot_at", "from")], [("robot_at", "to")], [("robot_at", "from")],
-           "move to a place (or to a person)", shown=("to",)),
+           "move to a place, a thing or a person", shown=("to",)),
         _a("search", [("o", THING), ("p", "place")],
            [("robot_at", "p"), ("maybe_on", "o", "p")],
            [("on", "o", "p")], [("maybe_on", "o", "p")],
            "look for O on a candidate place P; if found, O is on P"),
-        _a("search_in", [("o", THING), ("c", "container")],
-           [("robot_at", "c"), ("maybe_in", "o", "c")],
+        _a("search_in", [("o", THING), ("c", THING)],
+           [("robot_at", "c"), ("can_contain", "c"), ("maybe_in", "o", "c")],
            [("in", "o", "c")], [("maybe_in", "o", "c")],
            "look for O in a candidate container C (reported as search(O, C))",
            shown_as="search"),
-        _a("pick", [("o", "item"), ("s", "place")],
-           [("robot_at", "s"), ("on", "o", "s"), ("hand_empty",)],
+        _a("pick", [("o", THING), ("s", "place")],
+           [("robot_at", "s"), ("portable", "o"), ("on", "o", "s"), ("hand_empty",)],
            [("holding", "o")], [("on", "o", "s"), ("hand_empty",)],
            "pick O up from support S"),
-        _a("place", [("o", "item"), ("s", "place")],
+        _a("place", [("o", THING), ("s", "place")],
            [("robot_at", "s"), ("holding", "o")],
            [("on", "o", "s"), ("hand_empty",)], [("holding", "o")],
            "put the held O on support S"),
-        _a("take_out", [("o", "item"), ("c", "container")],
-           [("robot_at", "c"), ("in", "o", "c"), ("hand_empty",)],
+        _a("take_out", [("o", THING), ("c", THING)],
+           [("robot_at", "c"), ("can_contain", "c"), ("portable", "o"), ("in", "o", "c"),
+            ("hand_empty",)],
            [("holding", "o")], [("in", "o", "c"), ("hand_empty",)],
            "take O out of container C"),
-        _a("put_in", [("o", "item"), ("c", "container")],
-           [("robot_at", "c"), ("holding", "o")],
+        _a("put_in", [("o", THING), ("c", THING)],
+           [("robot_at", "c"), ("can_contain", "c"), ("holding", "o")],
            [("in", "o", "c"), ("hand_empty",)], [("holding", "o")],
            "put the held O into container C"),
-        _a("handover", [("o", "item"), ("p", "person")],
+        _a("handover", [("o", THING), ("p", "person")],
            [("robot_at", "p"), ("holding", "o")],
            [("held_by", "o", "p"), ("hand_empty",)], [("holding", "o")],
            "give the held O to person P"),
-        _a("receive", [("o", "item"), ("p", "person")],
-           [("robot_at", "p"), ("held_by", "o", "p"), ("hand_empty",)],
+        _a("receive", [("o", THING), ("p", "person")],
+           [("robot_at", "p"), ("portable", "o"), ("held_by", "o", "p"), ("hand_empty",)],
            [("holding", "o")], [("held_by", "o", "p"), ("hand_empty",)],
            "take O from person P"),
         _a("follow", [("p", "person")],
@@ -354,6 +358,17 @@ def _initial_facts(snapshot: Snapshot) -> tuple[list[tuple[str, ...]], list[tupl
         raise SnapshotError(f"hand_empty contradicts {format_fact(held[0])}")
     if not held and ("hand_empty",) not in domain:
         domain = _sorted_facts([*domain, ("hand_empty",)])
+    # Capabilities (what the robot may do with a thing) come from the KB as facts; the
+    # root types give the defaults: an item is portable, a container holds things.
+    derived = set(domain)
+    for obj in snapshot.objects:
+        root = snapshot.root_of(obj)
+        if root == "item":
+            derived.add(("portable", obj))
+        elif root == "container":
+            derived.add(("can_contain", obj))
+    if len(derived) != len(domain):
+        domain = _sorted_facts(derived)
     return domain, ignored
 
 

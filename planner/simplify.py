@@ -10,7 +10,7 @@ natural (thesis 6.2.2: the plan is compiled to a Petri Net Plan and executed ste
 ``goto`` leaves from wherever the robot is, so its hidden ``from`` argument is re-bound
 while simulating. The result is validated again by the caller with UP's validator.
 
->>> facts = {("robot_at", "start"), ("on", "sd1", "a"), ("hand_empty",)}
+>>> facts = {("robot_at", "start"), ("on", "sd1", "a"), ("portable", "sd1"), ("hand_empty",)}
 >>> plan = [("goto", ("start", "b")), ("goto", ("b", "a")), ("pick", ("sd1", "a"))]
 >>> eliminate_redundant_steps(facts, [("holding", "sd1")], plan)
 [('goto', ('start', 'a')), ('pick', ('sd1', 'a'))]

@@ -15,7 +15,8 @@ def test_the_vocabulary_is_the_scenario_spec_repertoire() -> None:
     assert shown == {"goto", "search", "pick", "place", "take_out", "put_in", "handover",
                      "receive", "follow"}
     assert set(PREDICATES) == {"robot_at", "on", "in", "holding", "hand_empty", "held_by",
-                               "maybe_on", "maybe_in", "person_at", "followed"}
+                               "maybe_on", "maybe_in", "person_at", "followed", "portable",
+                               "can_contain"}
     for spec in ACTIONS.values():
         names = {name for name, _ in spec.parameters}
         for literal in (*spec.preconditions, *spec.add, *spec.delete):
@@ -44,7 +45,7 @@ def test_hand_empty_is_derived_unless_the_robot_holds_something() -> None:
         ({("holding", "sd1"), ("holding", "cup_2")}, "one hand"),
         ({("holding", "sd1"), ("hand_empty",)}, "hand_empty contradicts holding"),
         ({("on", "sd1", "mars")}, "unknown object 'mars'"),
-        ({("robot_at", "sd1")}, "sd1 has class slotted_screwdriver, expected type place"),
+        ({("on", "cup_2", "sd1")}, "sd1 has class slotted_screwdriver, expected type place"),
         ({("on", "sd1")}, "on takes 2 argument"),
     ],
 )

@@ -53,6 +53,10 @@ def test_golden_files_parse_back_to_the_snapshot() -> None:
     assert {a.name for a in problem.actions} == set(ACTIONS)
     assert {f.name for f in problem.fluents} == set(PREDICATES)
     expected = {f for f in example.snapshot.facts if f[0] in PREDICATES} | {("hand_empty",)}
+    snap = example.snapshot  # capabilities derived from the root types
+    expected |= {("portable", o) for o in snap.objects if snap.root_of(o) == "item"}
+    expected |= {("can_contain", o) for o in snap.objects if snap.root_of(o) == "container"}
+    assert ("portable", "sd1") in expected and ("can_contain", "box_1") in expected
     assert _true_facts(problem) == expected
     assert _goal_facts(problem) == set(example.goals)
     hierarchy = {t.name: t.father.name for t in problem.user_types if t.father is not None}

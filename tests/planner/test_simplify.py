@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from planner.simplify import eliminate_redundant_steps, simulate
 
-START = {("robot_at", "start"), ("on", "sd1", "a"), ("hand_empty",)}
+START = {("robot_at", "start"), ("on", "sd1", "a"), ("portable", "sd1"), ("hand_empty",)}
 
 
 def test_detours_are_removed_and_goto_rebound() -> None:

@@ -14,21 +14,23 @@
     slotted_screwdriver - screwdriver
   )
   (:predicates
-    (robot_at ?p - place)                      ; the robot is at place P
+    (robot_at ?p - thing)                      ; the robot is at (in front of) P
     (on ?o - thing ?s - place)                 ; O lies on support S
-    (in ?o - thing ?c - container)             ; O is inside container C
+    (in ?o - thing ?c - thing)                 ; O is inside C (a container, or a room for furniture)
     (holding ?o - thing)                       ; the robot holds O
     (hand_empty)                               ; the robot holds nothing
     (held_by ?o - thing ?p - person)           ; person P holds O
     (maybe_on ?o - thing ?s - place)           ; S is a candidate support of O, not yet looked at
-    (maybe_in ?o - thing ?c - container)       ; C is a candidate container of O, not yet looked into
+    (maybe_in ?o - thing ?c - thing)           ; C is a candidate container of O, not yet looked into
     (person_at ?p - person ?l - place)         ; person P stands near place L
     (followed ?p - person)                     ; the robot has followed person P
+    (portable ?o - thing)                      ; O can be picked up and carried (capability)
+    (can_contain ?c - thing)                   ; things can be put into C (capability)
   )
 
-  ; goto(TO): move to a place (or to a person)
+  ; goto(TO): move to a place, a thing or a person
   (:action goto
-    :parameters (?from - place ?to - place)
+    :parameters (?from - thing ?to - thing)
     :precondition (and (robot_at ?from))
     :effect (and (not (robot_at ?from)) (robot_at ?to)))
 
@@ -40,44 +42,44 @@
 
   ; search(O, C): look for O in a candidate container C (reported as search(O, C))
   (:action search_in
-    :parameters (?o - thing ?c - container)
-    :precondition (and (robot_at ?c) (maybe_in ?o ?c))
+    :parameters (?o - thing ?c - thing)
+    :precondition (and (robot_at ?c) (can_contain ?c) (maybe_in ?o ?c))
     :effect (and (not (maybe_in ?o ?c)) (in ?o ?c)))
 
   ; pick(O, S): pick O up from support S
   (:action pick
-    :parameters (?o - item ?s - place)
-    :precondition (and (robot_at ?s) (on ?o ?s) (hand_empty))
+    :parameters (?o - thing ?s - place)
+    :precondition (and (robot_at ?s) (portable ?o) (on ?o ?s) (hand_empty))
     :effect (and (not (on ?o ?s)) (not (hand_empty)) (holding ?o)))
 
   ; place(O, S): put the held O on support S
   (:action place
-    :parameters (?o - item ?s - place)
+    :parameters (?o - thing ?s - place)
     :precondition (and (robot_at ?s) (holding ?o))
     :effect (and (not (holding ?o)) (on ?o ?s) (hand_empty)))
 
   ; take_out(O, C): take O out of container C
   (:action take_out
-    :parameters (?o - item ?c - container)
-    :precondition (and (robot_at ?c) (in ?o ?c) (hand_empty))
+    :parameters (?o - thing ?c - thing)
+    :precondition (and (robot_at ?c) (can_contain ?c) (portable ?o) (in ?o ?c) (hand_empty))
     :effect (and (not (in ?o ?c)) (not (hand_empty)) (holding ?o)))
 
   ; put_in(O, C): put the held O into container C
   (:action put_in
-    :parameters (?o - item ?c - container)
-    :precondition (and (robot_at ?c) (holding ?o))
+    :parameters (?o - thing ?c - thing)
+    :precondition (and (robot_at ?c) (can_contain ?c) (holding ?o))
     :effect (and (not (holding ?o)) (in ?o ?c) (hand_empty)))
 
   ; handover(O, P): give the held O to person P
   (:action handover
-    :parameters (?o - item ?p - person)
+    :parameters (?o - thing ?p - person)
     :precondition (and (robot_at ?p) (holding ?o))
     :effect (and (not (holding ?o)) (held_by ?o ?p) (hand_empty)))
 
   ; receive(O, P): take O from person P
   (:action receive
-    :parameters (?o - item ?p - person)
-    :precondition (and (robot_at ?p) (held_by ?o ?p) (hand_empty))
+    :parameters (?o - thing ?p - person)
+    :precondition (and (robot_at ?p) (portable ?o) (held_by ?o ?p) (hand_empty))
     :effect (and (not (held_by ?o ?p)) (not (hand_empty)) (holding ?o)))
 
   ; follow(P): follow person P

@@ -17,6 +17,9 @@
     (hand_empty)
     (maybe_on sd1 platform_a)
     (person_at daniele platform_c)
+    (portable cup_2)
+    (portable sd1)
+    (can_contain box_1)
   )
   (:goal (and
     (held_by sd1 daniele)
