@@ -396,7 +396,8 @@ def _real_items(world: World) -> list[EntityState]:
 def _resolve(world: World, believed: EntityState, *, items: bool, cls: str | None = None,
              gate: float = GRASP_GATE, exclude_held: bool = True) -> EntityState | None:
     """The real thing physically at the believed geometry (the simulator's judgement,
-    never shown to the robot): of the real items (``items``) or supports/containers,
+    never shown to the robot): of the real items (``items``) or supports/containers
+    (furniture; items too when the believed support is one, a box),
     of class ``cls`` when given, the one whose footprint is nearest the believed centre,
     within ``gate`` metres."""
     c = Point(float(believed.center[0]), float(believed.center[1]))
@@ -406,6 +407,8 @@ def _resolve(world: World, believed: EntityState, *, items: bool, cls: str | Non
             continue
         if items and e.kind != EntityKind.ITEM:
             continue
+        if not items and e.kind == EntityKind.ITEM and believed.kind != EntityKind.ITEM:
+            continue  # a support believed to be furniture is furniture
         if exclude_held and e.held_by is not None and e.held_by != "robot":
             continue
         if cls is not None and e.cls != cls:

@@ -29,7 +29,8 @@ class KBAction:
         self.inner: Any = None
         self.resolving: str | None = None
         self.failure_reason: str | None = None
-        self.found: str | None = None
+        self.failure_kind: str | None = None
+        self.found: Any = None
         self.started = False
         self.approached = False
         self.notes: set[str] = set()
@@ -41,8 +42,9 @@ class KBAction:
         """The first argument that must be seen before acting and has not been."""
         args = self._resolved()
         needed = args[1:] if self.action_name == "search" else args
+        people = self.robot.tracked_people()
         for arg in needed:
-            if not self.robot.world.has(arg) and arg != "robot_start":
+            if arg not in self.robot.geometry and arg not in people and arg != "robot_start":
                 return arg
         return None
 
@@ -54,31 +56,32 @@ class KBAction:
         unseen = self._unseen()
         if unseen is not None:
             support = self.robot.beliefs.support_of(unseen)
-            if support is None or not self.robot.world.has(support):
+            if support is None or support not in self.robot.geometry:
                 self.inner = None
                 self.failure_reason = f"I do not know where {unseen} is"
                 return sim2d.ActionStatus.FAILED
             self.resolving = unseen
             self.robot.narrate(f"Sandy goes to {support} to find {unseen}")
             self.inner = sim2d.make_action(self.robot.world, "goto", (support,),
-                                           affordances=self.robot.affordances)
+                                           affordances=self.robot.affordances,
+                                           beliefs=self.robot.scene)
             self.inner.start()
             return sim2d.ActionStatus.RUNNING
         self.resolving = None
         args = self._resolved()
-        world = self.robot.world
+        robot = self.robot
         if self.action_name in ("pick", "take_out") and not self.approached \
-                and world.has(args[0]) and world.has(args[1]) \
-                and world.holds(f"{'on' if self.action_name == 'pick' else 'in'}({args[0]}, {args[1]})") \
-                and world.holds(f"near(robot, {args[1]})") \
-                and not world.holds(f"near(robot, {args[0]})"):
-            # (only when the object is there, in sight on the support the robot stands at;
-            # elsewhere the manipulation fails honestly and the robot revises its beliefs)
-            # the support is big (a table): step up to the object itself, at its afforded pose
+                and args[0] in robot.geometry and args[1] in robot.geometry \
+                and robot.kb.holds("on" if self.action_name == "pick" else "in", args[0], args[1]) \
+                and robot.believed_near(args[1]) \
+                and not robot.believed_near(args[0]):
+            # the support is big (a table): step up to where the object is believed to be,
+            # at its afforded pose (only when believed on the support the robot stands at)
             self.approached = True
             self.resolving = ""
             self.inner = sim2d.make_action(self.robot.world, "goto", (args[0],),
-                                           affordances=self.robot.affordances)
+                                           affordances=self.robot.affordances,
+                                           beliefs=self.robot.scene)
             self.inner.start()
             return sim2d.ActionStatus.RUNNING
         self.robot.on_action_start(self.action_name, args)
@@ -89,7 +92,7 @@ class KBAction:
             if self.action_name == "goto" and args[0] in self.robot._regions:
                 affordances = RegionPose(self.robot._regions[args[0]], affordances)
             self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
-                                           affordances=affordances)
+                                           affordances=affordances, beliefs=self.robot.scene)
         self.inner.start()
         self.started = True
         return sim2d.ActionStatus.RUNNING
@@ -111,9 +114,14 @@ class KBAction:
                 placeholder = self.resolving
                 support = self.robot.beliefs.support_of(placeholder) or ""
                 found = self.robot._look_for(placeholder, support)
-                if found is None:
+                if found is None:  # the step fails: what it needed is not where believed
                     self.failure_reason = f"no {placeholder} seen at {support}"
-                    self.robot.on_action_failure("search", (placeholder, support), self.failure_reason)
+                    if self.action_name in ("pick", "take_out") and self._resolved()[0] == placeholder:
+                        self.robot.on_action_failure(self.action_name, self._resolved(),
+                                                     self.failure_reason, kind="not_found")
+                    else:
+                        self.robot.on_action_failure("search", (placeholder, support),
+                                                     self.failure_reason, kind="not_found")
                     return sim2d.ActionStatus.FAILED
                 self.robot._identify(placeholder, found, support)
                 return self._next()
@@ -125,9 +133,9 @@ class KBAction:
             self.robot.on_action_success(self.action_name, self._resolved(), self)
         elif name == "FAILED":
             self.failure_reason = getattr(self.inner, "failure_reason", None) or "failed"
-            kind = getattr(getattr(self.inner, "failure", None), "value", None)
+            self.failure_kind = getattr(getattr(self.inner, "failure", None), "value", None)
             self.robot.on_action_failure(self.action_name, self._resolved(), self.failure_reason,
-                                         kind=kind)
+                                         kind=self.failure_kind)
         return status
 
     def interrupt(self) -> None:
@@ -154,13 +162,15 @@ class RegionPose:
         self.relation = relation
         self.fallback = fallback
 
-    def best_pose(self, world: Any, action: str, args: tuple[str, ...]) -> tuple[float, float, float] | None:
+    def best_pose(self, world: Any, action: str, args: tuple[str, ...],
+                  beliefs: Any = None) -> tuple[float, float, float] | None:
         import math
 
-        if action != "goto" or self.relation not in self.OFFSETS or not world.has(args[0]):
-            return self.fallback.best_pose(world, action, args) if self.fallback else None
-        footprint = world.footprint(args[0])
-        heading = world.front_heading(args[0]) or 0.0
+        ground = beliefs.entities.get(args[0]) if beliefs is not None else None
+        if action != "goto" or self.relation not in self.OFFSETS or ground is None:
+            return self.fallback.best_pose(world, action, args, beliefs) if self.fallback else None
+        footprint = ground.footprint  # where the ground is believed to be
+        heading = ground.heading or 0.0
         bearing = math.radians(heading + self.OFFSETS[self.relation])
         cx, cy = footprint.centroid.x, footprint.centroid.y
         ux, uy = math.cos(bearing), math.sin(bearing)
@@ -186,7 +196,7 @@ class SearchAction:
         self.obj = obj
         self.place = place
         self.elapsed = 0.0
-        self.found: str | None = None
+        self.found: Any = None
         self.failure_reason: str | None = None
         self.interrupted = False
 

@@ -60,6 +60,12 @@ class RobotBase:
     affordances: Any
     geometry: dict[str, qsr.Region]
     beliefs: Beliefs
+    scene: Any
+    provenance: dict[str, list[int]]
+    belief_epoch: int
+    qsr_on: str
+    _tracker_rng: np.random.Generator
+    _failed_steps: set[tuple[str, Any]]
     lexicon: Lexicon
     smap: Any
     event_log: Path | None

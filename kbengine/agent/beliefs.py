@@ -1,29 +1,29 @@
-"""What the robot believes about a thing: its support, whether it is a container, a person
-or something portable (the planner's root types, thesis 6.2.2)."""
+"""What the robot believes about a thing: its support, and what it may do with it -- carry
+it, put things in it, stand in front of it -- from knowledge about its class
+(:mod:`kbengine.agent.capabilities`), which gives the planner its root types and
+capability facts (thesis 6.2.2)."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
 import qsr
-import sim2d
+from kbengine.kb.capabilities import PORTABLE_SIZE, class_capabilities
 from kbengine.kb.engine import KnowledgeBase
 from kbengine.kb.terms import Var
 
 __all__ = ["CONTAINER_CLASSES", "PORTABLE_SIZE", "Beliefs"]
 
-#: Classes whose instances the planner treats as containers (things hold objects in them).
-CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "case")
-#: An object whose largest extent is below this many metres is portable (a planner item).
-PORTABLE_SIZE = 0.5
+#: Classes phi_ISM treats as containers when it infers support from geometry (things in
+#: them are ``in`` them); the planner's containers come from the capabilities.
+CONTAINER_CLASSES = ("box", "container", "basket", "bin", "drawer", "crate", "case", "bag")
 
 
 class Beliefs:
     """Questions about one thing answered from the KB and the believed geometry M_s."""
 
-    def __init__(self, kb: KnowledgeBase, world: sim2d.World, geometry: Mapping[str, qsr.Region]) -> None:
+    def __init__(self, kb: KnowledgeBase, geometry: Mapping[str, qsr.Region]) -> None:
         self.kb = kb
-        self.world = world
         self.geometry = geometry
 
     def support_of(self, name: str) -> str | None:
@@ -34,39 +34,55 @@ class Beliefs:
                 return str(row["S"])
         return None
 
+    def capabilities(self, name: str) -> frozenset[str]:
+        """What the robot may do with ``name``: its class's capabilities, plus ``portable``
+        for a small or supported object whose class says nothing either way."""
+        cls = self.kb.class_of(name)
+        caps = set(class_capabilities(self.kb, cls)) if cls else set()
+        types = set(self.kb.type_of(name))
+        if "person" in types:
+            caps.add("person")
+        if types & {"location", "room"}:
+            caps.add("location")
+        if "portable" in caps or "fixed" in caps or caps & {"location", "person"}:
+            return frozenset(caps)
+        if "object" in types or not types:
+            if self._small_or_supported(name):
+                caps.add("portable")
+        return frozenset(caps)
+
+    def _small_or_supported(self, name: str) -> bool:
+        support = self.support_of(name)
+        if support is not None:  # on, in or held by something that is not a room
+            return "location" not in self.kb.type_of(support)
+        if self.kb.holds("maybe_on", name, Var("P")):
+            return True
+        region = self.geometry.get(name)
+        if region is None:
+            return True  # an unseen object of a known class (a placeholder) to look for
+        minx, miny, maxx, maxy = region.geometry.bounds
+        return max(maxx - minx, maxy - miny) < PORTABLE_SIZE
+
     def is_container(self, name: str) -> bool:
-        """Whether ``name`` holds things in it (its class is a container class)."""
-        classes = set(self.kb.type_of(name))
-        if name in self.world.entities:
-            classes.add(self.world.entities[name].cls)
-        return any(c in CONTAINER_CLASSES for c in classes)
+        """Whether things can be put into ``name``."""
+        return "container" in self.capabilities(name)
 
     def is_person(self, name: str) -> bool:
         """Whether ``name`` is a person."""
         return "person" in self.kb.type_of(name)
 
     def is_portable(self, name: str) -> bool:
-        """Whether ``name`` is a thing the robot can carry (a planner item)."""
-        if self.is_person(name) or self.is_container(name):
-            return False
-        types = set(self.kb.type_of(name))
-        if types & {"location", "connecting_architecture", "furniture", "wall", "room", "door"}:
-            return False
-        if self.support_of(name) or self.kb.holds("maybe_on", name, Var("P")):
-            return True
-        region = self.geometry.get(name)
-        if region is not None:
-            minx, miny, maxx, maxy = region.geometry.bounds
-            return max(maxx - minx, maxy - miny) < PORTABLE_SIZE
-        # unseen objects of a known class (placeholders) are portable things to look for
-        return True
+        """Whether ``name`` is a thing the robot can carry."""
+        return "portable" in self.capabilities(name)
 
     def root_of(self, name: str) -> str:
-        """The planner root type of ``name``: person, container, item or place."""
-        if self.is_person(name):
+        """The planner root type of ``name``: person, item (portable, perhaps also a
+        container), container (fixed) or place."""
+        caps = self.capabilities(name)
+        if "person" in caps:
             return "person"
-        if self.is_container(name):
-            return "container"
-        if self.is_portable(name):
+        if "portable" in caps:
             return "item"
+        if "container" in caps:
+            return "container"
         return "place"

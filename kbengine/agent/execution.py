@@ -74,6 +74,7 @@ class Execution(RobotBase):
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
         first: list[str] = []
         failures: list[str] = []
+        self._failed_steps = set()
         for attempt in range(MAX_PLANS):
             goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
             if all(self._goal_believed(g) for g in goals):
@@ -88,6 +89,13 @@ class Execution(RobotBase):
                 self.narrate(f"Sandy finds no plan: {failures[-1]}")
                 return "failed", first, failures
             plan_strings = [planner.format_action(a) for a in result.actions]
+            repeat = self._repeats_failure(plan_strings)
+            if repeat is not None:
+                failures.append(f"the new plan repeats {repeat}, which failed on the same "
+                                "beliefs")
+                failures.append(self._stop_holding())
+                self.narrate(f"Sandy stops: {failures[-2]}; {failures[-1]}")
+                return "failed", first or plan_strings, failures
             self.plans.append(plan_strings)
             first = first or plan_strings
             self.narrate(f"Sandy plans ({result.planner}, {result.time_s * 1000:.0f} ms): "
@@ -112,6 +120,36 @@ class Execution(RobotBase):
                 return "failed", first, failures
             self.narrate(f"Sandy replans from what it knows now ({failure})")
         return "failed", first, failures + ["too many replans"]
+
+    def _repeats_failure(self, plan: Sequence[str]) -> str | None:
+        """The first step of ``plan`` that already failed on the same beliefs, or None."""
+        for call in plan:
+            if (call, self._belief_signature(call)) in getattr(self, "_failed_steps", set()):
+                return call
+        return None
+
+    def _stop_holding(self) -> str:
+        """Stopping with something in the hand: put it down where the robot stands when it
+        is at a support it believes in, else say that it still holds it."""
+        held = [str(r["O"]) for r in self.kb.ask("held_by", Var("O"), "robot")]
+        if self.world.robot.holding is None or not held:
+            return "my hand is empty"
+        obj = held[0]
+        for name in sorted(self.geometry):
+            if name == obj or name in self.tracked_people() or name == "robot":
+                continue
+            if self.beliefs.root_of(name) == "place" and not self.believed_at(name) \
+                    and self.believed_near(name, 0.6) and "support" in self.beliefs.capabilities(name):
+                action = KBAction(self, "place", (obj, name))
+                action.start()
+                status = action.step(TICK)
+                while getattr(status, "name", "") == "RUNNING":
+                    self.world.step(TICK)
+                    status = action.step(TICK)
+                if getattr(status, "name", "") == "SUCCEEDED":
+                    return f"I put {obj} down on {name}"
+                break
+        return f"I still hold {obj}"
 
     def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
@@ -151,9 +189,9 @@ class Execution(RobotBase):
         kb = self.kb
         ok = True
         if name == "pick":
-            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or not self.world.has(args[0])
+            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or args[0] not in self.geometry
         elif name == "take_out":
-            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or not self.world.has(args[0])
+            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or args[0] not in self.geometry
         elif name in ("place", "put_in", "handover"):
             ok = kb.holds("held_by", args[0], "robot")
         elif name == "receive":
@@ -164,15 +202,22 @@ class Execution(RobotBase):
         return ok
 
     def _effect(self, call: str) -> bool:
-        """Monitoring: after ``call`` ended, do its effects show (gripper, position)?"""
+        """Monitoring: after ``call`` ended, do its effects show? The robot checks what it
+        can perceive: where it stands against where it believes the target is, then looks
+        at the target (:meth:`_verify`: not there, the map is revised and the net stops);
+        its gripper, full or empty (proprioception)."""
         name, args = self._call(call)
-        world = self.world
         if name == "goto":
-            ok = world.holds(f"near(robot, {args[0]})") if world.has(args[0]) else True
+            target = args[0]
+            ok = self.believed_near(target) if target in self.geometry else True
+            if ok and self._regions.get(target) is None and not self._verify(target):
+                self._failure = f"{call}: {target} is not where it was believed to be"
+                self._failed_steps.add((call, self._belief_signature(call)))
+                return False
         elif name in ("pick", "take_out", "receive"):
-            ok = world.holds(f"holding(robot, {args[0]})")
+            ok = self.world.robot.holding is not None
         elif name in ("place", "put_in", "handover"):
-            ok = not world.holds(f"holding(robot, {args[0]})")
+            ok = self.world.robot.holding is None
         else:
             ok = True
         if not ok:
@@ -193,7 +238,7 @@ class Execution(RobotBase):
         detail = ""
         if self.affordances is not None and name in ("goto", "handover", "receive", "follow"):
             try:
-                pose = self.affordances.best_pose(self.world, name, args)
+                pose = self.affordances.best_pose(self.world, name, args, self.scene)
             except Exception:  # an affordance that cannot be evaluated: the action's default pose
                 pose = None
             if pose is not None:
@@ -205,10 +250,11 @@ class Execution(RobotBase):
         """Narrate what a running action waits for (once per action)."""
         if name in ("handover", "receive") and len(args) == 2:
             person = args[1]
-            if person in self.world.people and not self.world.people[person].attention \
-                    and self.world.holds(f"near(robot, {person})") and "attention" not in notes:
+            tracked = self.tracked_people().get(person)
+            if tracked is not None and not tracked.attention \
+                    and self.believed_near(person) and "attention" not in notes:
                 notes.add("attention")
-                front = "in front of" if self.world.in_front_of("robot", person) else "beside"
+                front = "in front of" if self.believed_in_front(person) else "beside"
                 self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")
 
     def on_action_success(self, name: str, args: tuple[str, ...], action: Any) -> None:
@@ -231,14 +277,23 @@ class Execution(RobotBase):
                        for row in kb.ask(pred, obj, Var("S"))]
             changes.append(("tell", relation, (obj, other if holder is None else holder)))
             self._commit(changes, f"record the effect of {name}({', '.join(args)})")
+        self.belief_epoch += 1
         self.narrate(f"Sandy finished {name}({', '.join(args)})")
 
     def on_action_failure(self, name: str, args: tuple[str, ...], reason: str, *,
                           kind: str | None = None) -> None:
-        """A failed action teaches the robot something: absent objects are recorded."""
-        self._failure = f"{name}({', '.join(args)}) failed: {reason}"
+        """A failed action teaches the robot something (failures teach): absent objects are
+        recorded; a belief about the gripper that the gripper contradicts is revised from
+        what the robot now feels (its hand empty, or still holding what a person did not
+        take); the failing step is remembered with the beliefs it relied on, so that a
+        replan repeating it unchanged is not tried."""
+        call = f"{name}({', '.join(args)})"
+        self._failure = f"{call} failed: {reason}"
         self.narrate(f"Sandy: {self._failure}")
         self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
+        self._revise_gripper(args[0] if args else None)
+        self._failed_steps.add((call, self._belief_signature(call)))
+        self.belief_epoch += 1
         if name in ("search", "pick", "take_out") and kind in self.ABSENCE_FAILURES:
             obj, place = args
             relation = "not_in" if (name == "take_out" or self.beliefs.is_container(place)) else "not_on"
@@ -249,3 +304,36 @@ class Execution(RobotBase):
                 tx.tell(relation, obj, place)
             self.narrate(f"Sandy revises its beliefs: {relation}({obj}, {place})")
 
+    def _revise_gripper(self, obj: str | None) -> None:
+        """The gripper is felt: a belief that the robot holds something it does not (or
+        holds nothing while it does) is corrected before replanning."""
+        held = [str(r["O"]) for r in self.kb.ask("held_by", Var("O"), "robot")]
+        full = self.world.robot.holding is not None
+        if held and not full:
+            with self.kb.transaction() as tx:
+                for o in held:
+                    tx.retract("held_by", o, "robot")
+            self.narrate("Sandy feels its hand empty: it no longer believes it holds "
+                         + ", ".join(held))
+        elif full and not held and obj is not None and obj in self.geometry:
+            with self.kb.transaction() as tx:
+                for pred in ("on", "in", "held_by"):
+                    for row in self.kb.ask(pred, obj, Var("S")):
+                        tx.retract(pred, obj, row["S"])
+                tx.tell("held_by", obj, "robot")
+            self.narrate(f"Sandy feels {obj} still in its hand")
+
+    def _belief_signature(self, call: str) -> tuple[Any, ...]:
+        """What the robot believed of a step's arguments: where each is (its geometry,
+        rounded to 5 cm), what holds it, what it holds. A step that failed is not tried
+        again while this is unchanged."""
+        _, args = self._call(call)
+        sig: list[Any] = []
+        for a in args:
+            region = self.geometry.get(a)
+            c = region.geometry.centroid if region is not None else None
+            where = (round(c.x * 20), round(c.y * 20)) if c is not None else None
+            support = self.beliefs.support_of(a)
+            sig.append((a, where, support))
+        sig.append(self.world.robot.holding is None)
+        return tuple(sig)

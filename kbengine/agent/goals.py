@@ -57,7 +57,7 @@ class Goals(RobotBase):
         if name in ("Bringing", "Giving"):
             if goal and self._is_area(goal):  # "take it to the bathroom": carry it there
                 return [("holding", theme), ("robot_at", goal)] if theme else []
-            if goal and goal not in self.world.people and goal != speaker:
+            if goal and goal not in self.tracked_people() and goal != speaker:
                 return [self._placement_goal(theme, goal)] if theme else []
             target = person or goal or speaker
             return [("held_by", theme, target)] if theme and target else []
@@ -95,6 +95,49 @@ class Goals(RobotBase):
         types = set(self.kb.type_of(name))
         return bool(types & {"location", "room", "area"}) and "object" not in types
 
+    #: ``near`` as the spec's world facts say it (metres from the footprint).
+    NEAR_DISTANCE = 0.75
+
+    def believed_near(self, name: str, distance: float | None = None) -> bool:
+        """The robot's centre within ``distance`` (default: the spec's ``near``) of where
+        ``name`` is believed to be; a person by the tracker."""
+        from shapely.geometry import Point
+
+        limit = self.NEAR_DISTANCE if distance is None else distance
+        x, y, _ = self.world.robot.pose
+        person = self.tracked_people().get(name)
+        if person is not None:
+            return Point(x, y).distance(Point(person.pose[0], person.pose[1])) <= limit + 0.25
+        region = self.geometry.get(name)
+        return region is not None and region.geometry.distance(Point(x, y)) <= limit
+
+    def believed_in_front(self, name: str) -> bool:
+        """Near and inside the believed front sector (45 degrees either side)."""
+        import math
+
+        if not self.believed_near(name):
+            return False
+        region = self.geometry.get(name)
+        person = self.tracked_people().get(name)
+        if person is not None:
+            tx, ty, heading = person.pose
+        elif region is not None and region.heading is not None:
+            c = region.geometry.centroid
+            tx, ty, heading = c.x, c.y, region.heading
+        else:
+            return False
+        x, y, _ = self.world.robot.pose
+        bearing = math.degrees(math.atan2(y - ty, x - tx))
+        return abs((bearing - heading + 180.0) % 360.0 - 180.0) <= 45.0
+
+    def believed_at(self, name: str) -> bool:
+        """The robot's centre inside the believed footprint of a room or area."""
+        from shapely.geometry import Point
+
+        region = self.geometry.get(name)
+        x, y, _ = self.world.robot.pose
+        return region is not None and region.geometry.covers(Point(x, y))
+
     def _describe_goal(self, goal: tuple[str, ...]) -> str:
         if goal[0] == "robot_at" and goal[1] in self._regions:
             return f"robot {self._regions[goal[1]]}({goal[1]})"
@@ -104,16 +147,16 @@ class Goals(RobotBase):
         pred, *args = goal
         if pred == "holding":
             return self.kb.holds("held_by", args[0], "robot")
-        if pred == "robot_at":
+        if pred == "robot_at":  # on the believed geometry: the robot checks what it believes
             if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
-                return self.world.holds(f"in_front_of(robot, {args[0]})")
+                return self.believed_in_front(args[0])
             if args[0] in self._regions:
-                ground = self._true_region(args[0])
+                ground = self.geometry.get(args[0])
                 return ground is not None and qsr.evaluate(
                     self._regions[args[0]], self._robot_region(), [ground]).holds
             if self._is_area(args[0]):
-                return self.world.holds(f"at(robot, {args[0]})")
-            return self.world.holds(f"near(robot, {args[0]})")
+                return self.believed_at(args[0])
+            return self.believed_near(args[0])
         if pred == "followed":
             return args[0] in self._followed
         return self.kb.holds(pred, *args)

@@ -17,15 +17,37 @@ __all__ = ["Perception"]
 
 
 class Perception(RobotBase):
-    """The robot's perception (a part of :class:`kbengine.agent.Robot`)."""
+    """The robot's perception (a part of :class:`kbengine.agent.Robot`).
 
-    def _true_region(self, name: str) -> qsr.Region | None:
-        """The ground-truth geometry of a world thing as the robot perceives a mapped one."""
+    The sensors report detections that name nothing (class, confidence, visible
+    properties, a noisy footprint); which known entity a detection is -- or whether it is
+    a new one, named by the robot (``mug_3``) -- is decided by phi_ISM's data association
+    with a gate that follows the sensors' noise model (:meth:`association_radius`). Every
+    entity remembers the detections it was built from (``provenance``: ids only, for the
+    runner's evaluation; the robot never resolves them).
+    """
+
+    def _told_region(self, name: str) -> qsr.Region | None:
+        """The geometry of a thing the robot was told about at the start (the scenario's
+        ``known`` entities, as a person hands over a map), or None."""
         from shapely.geometry import Point
 
+        believed = dict(self.scenario.knowledge.get("believed", {}) or {})
         if name in self.world.entities:
             ent = self.world.entities[name]
-            return qsr.Region(name, ent.footprint, ent.heading)
+            footprint, heading = ent.footprint, ent.heading
+            if name in believed:  # the scenario says the robot believes it elsewhere
+                from shapely.affinity import rotate, translate
+
+                where = believed[name]
+                cx, cy = ent.center
+                x, y = (float(v) for v in where.get("center", (cx, cy)))
+                footprint = translate(footprint, x - cx, y - cy)
+                if "heading" in where and heading is not None:
+                    footprint = rotate(footprint, float(where["heading"]) - heading,
+                                       origin=(x, y))
+                    heading = float(where["heading"])
+            return qsr.Region(name, footprint, heading)
         if name in self.world.people:
             x, y, h = self.world.people[name].pose
             return qsr.Region(name, Point(x, y).buffer(0.25), h)
@@ -37,18 +59,64 @@ class Perception(RobotBase):
         x, y, h = self.world.robot.pose
         return qsr.Region("robot", Point(x, y).buffer(0.25), h)
 
+    def tracked_people(self) -> dict[str, Any]:
+        """The people tracker's estimates now (name, pose, velocity, gaze; thesis 1.1)."""
+        key = self.world.time
+        if getattr(self, "_people_key", None) != key:
+            self._people = self.world.track_people(self._tracker_rng)
+            self._people_key = key
+        return self._people
+
+    def _carried_region(self, name: str, holder: str) -> qsr.Region | None:
+        """Where a thing believed held is: in front of the robot's gripper (its own arm)
+        or of the person holding it (tracked)."""
+        import math
+
+        from shapely.geometry import Point
+
+        if holder == "robot":
+            x, y, h = self.world.robot.pose
+            off = 0.35
+        else:
+            person = self.tracked_people().get(holder)
+            if person is None:
+                return None
+            x, y, h = person.pose
+            off = 0.35
+        r = math.radians(h)
+        return qsr.Region(name, Point(x + off * math.cos(r), y + off * math.sin(r)).buffer(0.05),
+                          None)
+
     def _refresh_dynamic_geometry(self) -> None:
         """People and the robot move; their regions are re-read before each grounding."""
+        from shapely.geometry import Point
+
         self.geometry["robot"] = self._robot_region()
-        for name in self.world.people:
+        people = self.tracked_people()
+        for name in people:
             if name in self.geometry:
-                self.geometry[name] = self._true_region(name)  # type: ignore[assignment]
+                x, y, h = people[name].pose
+                self.geometry[name] = qsr.Region(name, Point(x, y).buffer(0.25), h)
         for name, region in list(self.geometry.items()):
             # a thing believed carried moves with its carrier; everything else keeps the
             # geometry it was last perceived with (beliefs, not the world's truth)
-            holder = self.kb.ask_one("held_by", name, Var("S")) if name in self.world.entities else None
-            if holder and (holder["S"] == "robot" or holder["S"] in self.world.people):
-                self.geometry[name] = self._true_region(name) or region
+            holder = self.kb.ask_one("held_by", name, Var("S")) if name not in people else None
+            if holder and (holder["S"] == "robot" or holder["S"] in people):
+                self.geometry[name] = self._carried_region(name, str(holder["S"])) or region
+        self.belief_epoch += 1
+
+    def grounding_geometry(self) -> dict[str, qsr.Region]:
+        """The regions the grounder's spatial reasoning uses: M_s, or with
+        ``qsr_on="ps"`` the P_s approximation back-projected (thesis 6.2.1)."""
+        if self.qsr_on != "ps" or self.smap is None:
+            return self.geometry
+        out = dict(self.geometry)
+        for name in self.smap.entities:
+            if name in out:
+                region = self.smap.back_project(name)
+                if not region.is_empty:
+                    out[name] = qsr.Region(name, region, out[name].heading)
+        return out
 
     def _semantic_map(self) -> Any:
         """The semantic map SM = (R, M, P) over the robot's KB, made on first use (thesis 4.2)."""
@@ -65,23 +133,32 @@ class Perception(RobotBase):
                 metric = load_map(yaml_path)
             self.smap = SemanticMap(self.kb, metric, approximation="agrid")
             for name, region in self.geometry.items():
-                if name == "robot":
+                if name == "robot" or name in self.tracked_people():
                     continue
                 cls = self.kb.class_of(name) or "thing"
                 self.smap.put_geometry(EntityGeometry(name, cls, region.geometry, region.heading,
                                                       source="known", time=self.world.time))
         return self.smap
 
-    @staticmethod
-    def mapping_config() -> Any:
+    def association_radius(self) -> float:
+        """phi_ISM's association gate (metres): three standard deviations of the camera's
+        position noise plus the spread of a segment's centre under the size error, and at
+        least the semantic map's own 0.5 m."""
+        s = self.world.sensors
+        return max(0.5, 3.0 * float(s.position_error) + 0.3 * float(s.size_error))
+
+    def mapping_config(self) -> Any:
         """phi_ISM's settings for this robot: discard what does not fit (a scenario has no
-        one to ask mid-step), and the robot's container classes (things are *in* them)."""
+        one to ask mid-step), the robot's container classes (things are *in* them) and the
+        association gate of its sensors."""
         from kbengine.semantic_map.phi_ism import MappingConfig, Recovery
 
-        return MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES)
+        return MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES,
+                             association_radius=self.association_radius())
 
-    def _map_events(self, events: Sequence[Any]) -> list[Any]:
-        """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map."""
+    def _map_events(self, events: Sequence[Any], detections: Sequence[Any] = ()) -> list[Any]:
+        """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map. The
+        i-th detection (when given) is where the i-th event came from (provenance)."""
         from kbengine.semantic_map.phi_ism import phi_ism
 
         sm = self._semantic_map()
@@ -92,15 +169,18 @@ class Perception(RobotBase):
             self._log = EventLog(self.event_log)  # the session replays to the same map
         results = phi_ism(sm, list(events), config=config, log=self._log)
         regions = sm.regions()
-        for result in results:
+        for i, result in enumerate(results):
             if result.committed and result.entity in regions:
                 self.geometry[result.entity] = regions[result.entity]
+                if i < len(detections) and detections[i] is not None:
+                    self.provenance.setdefault(str(result.entity), []).append(detections[i].id)
+        self.belief_epoch += 1
         self.lexicon = Lexicon.from_kb(self.kb)
         return results
 
     def label(self, text: str, point: str | Sequence[float], *, speaker: str | None) -> CommandOutcome:
         """Speech plus laser pointing (Alg. 2): an event labelling the segmented object."""
-        from kbengine.semantic_map.events import footprint, speech_pointing_event
+        from kbengine.semantic_map.events import speech_pointing_event
 
         heard = self.world.speech(text, self.rng)
         spot = self.world.pointer_spot(point if isinstance(point, str) else tuple(point), self.rng)
@@ -108,18 +188,34 @@ class Perception(RobotBase):
         self.narrate(f"{speaker or 'someone'} points at ({spot[0]:.2f}, {spot[1]:.2f}) and says: {heard!r}")
         if detection is None:
             return CommandOutcome("failed", "I see nothing where you point.", failures=["nothing segmented"])
-        shape = footprint(detection.center, detection.size, detection.heading)
-        event = speech_pointing_event(self._semantic_map(), heard, shape, spot=spot, time=self.world.time,
-                                      heading=detection.heading)
+        event = speech_pointing_event(self._semantic_map(), heard, detection.polygon, spot=spot,
+                                      time=self.world.time, heading=detection.heading)
         if event is None:
             return CommandOutcome("not_understood", "I did not catch what it is.")
-        if detection.truth:  # the simulator's data association: the segment is that entity
-            from dataclasses import replace as _replace
-
-            event = _replace(event, entity=detection.truth)
         self.trace.write("event", self.world.time, label=event.label, source=event.source, entity=event.entity)
-        (result,) = self._map_events([event])
+        (result,) = self._map_events([event], [detection])
         return self._mapping_outcome([result])
+
+    def _recognition_events(self, detections: Sequence[Any]) -> tuple[list[Any], list[Any]]:
+        """Alg. 3 events for the detections of classes the robot knows (an instance of the
+        class is known: thesis 6.1.1), with the visible colour in the label; the events and
+        the detections they came from."""
+        from kbengine.semantic_map.events import Recognition, recognition_events
+
+        known_classes = {self.kb.class_of(n) for n in self.kb.instances()}
+        events, sources = [], []
+        sm = self._semantic_map()
+        for det in detections:
+            if det.cls not in known_classes or det.cls == "person":
+                continue
+            colour = det.prop("color")
+            label = f"{colour} {det.cls}" if colour else det.cls
+            made = recognition_events(sm, [Recognition(label, det.polygon, det.heading,
+                                                       det.confidence)], time=self.world.time)
+            if made:
+                events.append(made[0])
+                sources.append(det)
+        return events, sources
 
     def observe(self) -> CommandOutcome:
         """Look around from here (Alg. 3): recognition events for objects of known classes.
@@ -127,50 +223,72 @@ class Perception(RobotBase):
         A class is *known* to the recogniser once the robot has at least one instance of
         it (thesis 6.1.1: until an object has been learned the robot cannot categorise it).
         """
-        from dataclasses import replace as _replace
-
-        from kbengine.semantic_map.events import Recognition, footprint, recognition_events
-
         detections = self.look_around()
-        known_classes = {self.kb.class_of(n) for n in self.kb.instances()}
-        recs, truths = [], []
-        for det in detections:
-            if det.cls not in known_classes:
-                continue
-            recs.append(Recognition(det.cls, footprint(det.center, det.size, det.heading), det.heading))
-            truths.append(det.truth)
-        events = recognition_events(self._semantic_map(), recs, time=self.world.time)
-        events = [_replace(e, entity=t) if t else e for e, t in zip(events, truths)]
+        events, sources = self._recognition_events(detections)
         self.narrate(f"Sandy looks around: {len(detections)} things in view, "
                      f"{len(events)} of classes it knows")
         if not events:
             return CommandOutcome("done", "I see nothing new that I know.")
         for e in events:
             self.trace.write("event", self.world.time, label=e.label, source=e.source, entity=e.entity)
-        return self._mapping_outcome(self._map_events(events))
+        return self._mapping_outcome(self._map_events(events, sources))
+
+    def _merge_views(self, frames: Sequence[Sequence[Any]], min_views: int) -> list[Any]:
+        """Detections of one thing in several frames merged by class and position (within
+        the association gate); kept when ``min_views`` frames agree. Each kept detection is
+        the one of highest confidence."""
+        import math
+
+        gate = self.association_radius()
+        clusters: list[list[Any]] = []
+        for frame in frames:
+            for det in frame:
+                for cluster in clusters:
+                    ref = cluster[0]
+                    if ref.cls == det.cls and math.dist(ref.center, det.center) <= gate:
+                        cluster.append(det)
+                        break
+                else:
+                    clusters.append([det])
+        return [max(c, key=lambda d: (d.confidence, -d.id)) for c in clusters
+                if len(c) >= min_views]
 
     def look_around(self, views: int = 8, seconds_per_view: float = 0.75) -> list[Any]:
         """Turn in place through ``views`` headings, taking a camera view at each.
 
-        Detections of the same thing from several views are merged (by identity, or by
-        position for false alarms).
+        Detections of the same thing from several views are merged by class and position
+        (the robot does not know which entity a detection is).
         """
         x, y, h0 = self.world.robot.pose
-        seen: dict[Any, Any] = {}
-        count: dict[Any, int] = {}
+        frames = []
         for k in range(views):
             self.world.set_robot_pose((x, y, h0 + k * 360.0 / views))
             self.wait(seconds_per_view)
-            for det in self.world.camera(self.rng):
-                key = det.truth or (round(det.center[0] * 2) / 2, round(det.center[1] * 2) / 2, det.cls)
-                seen.setdefault(key, det)
-                count[key] = count.get(key, 0) + 1
+            frames.append(self.world.camera(self.rng))
         self.world.set_robot_pose((x, y, h0))
-        if getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0:
-            # a detector with false alarms: keep what two views agree on (false alarms
-            # rarely repeat at the same place; real objects are seen from neighbouring views)
-            return [det for key, det in seen.items() if count[key] >= 2]
-        return list(seen.values())
+        # a detector with false alarms: keep what two views agree on (false alarms rarely
+        # repeat at the same place; real objects are seen from neighbouring views)
+        noisy = getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0
+        return self._merge_views(frames, 2 if noisy else 1)
+
+    def look_at(self, name: str, frames: int = 3, seconds_per_frame: float = 0.3) -> list[Any]:
+        """Face where ``name`` is believed to be and take a few camera frames; the merged
+        detections (kept when two frames agree, with a noisy detector)."""
+        import math
+
+        region = self.geometry.get(name)
+        x, y, h = self.world.robot.pose
+        if region is not None:
+            c = region.geometry.centroid
+            if math.hypot(c.x - x, c.y - y) > 1e-6:
+                h = math.degrees(math.atan2(c.y - y, c.x - x))
+        self.world.set_robot_pose((x, y, h))
+        shots = []
+        for _ in range(frames):
+            self.wait(seconds_per_frame)
+            shots.append(self.world.camera(self.rng))
+        noisy = getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0
+        return self._merge_views(shots, 2 if noisy and frames > 1 else 1)
 
     def _mapping_outcome(self, results: Sequence[Any]) -> CommandOutcome:
         learned, rejected, unmatched = [], [], []

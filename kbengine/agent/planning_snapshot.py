@@ -46,6 +46,8 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
             cls = f"{cls}_{root}"
         types[cls] = root
         objects[name] = cls
+        if root == "item" and beliefs.is_container(name):
+            facts.add(("can_contain", name))  # a portable container (a box)
     near = [n for n in objects if near(n) and objects[n] != "item"
             and types.get(objects[n]) != "item"]
     if near:

@@ -6,7 +6,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-import sim2d
 from kbengine.agent.base import RobotBase
 from kbengine.kb.terms import Var
 
@@ -16,39 +15,112 @@ __all__ = ["Revision"]
 class Revision(RobotBase):
     """The robot's revision (a part of :class:`kbengine.agent.Robot`)."""
 
-    def _identify(self, placeholder: str, found: str, place: str) -> None:
-        """A searched-for object was seen: bind the placeholder to the recognised entity.
+    def _identify(self, placeholder: str, found: Any, place: str) -> None:
+        """A searched-for object was seen: bind the placeholder to what was seen.
 
-        Every fact about the placeholder (what a command taught about it, where the robot
-        already looked) is carried over to the entity, in one transaction.
+        ``found`` is the detection (or, when it was recognised as a thing the robot already
+        knows, that entity's name). A detection that phi_ISM associates with a known entity
+        other than the placeholder makes the placeholder an alias of it, every fact about
+        the placeholder (what a command taught about it, where the robot already looked)
+        carried over in one transaction; otherwise the placeholder itself gets the seen
+        geometry (M_s, P_s) and is believed on/in the place.
         """
         kb = self.kb
         relation = "in" if self.beliefs.is_container(place) else "on"
+        name = self._entity_for(found, placeholder)
         changes: list[tuple[str, str, tuple[Any, ...]]] = []
-        if found != placeholder:
-            truth_cls = self.world.entities[found].cls if found in self.world.entities else None
-            known_already = kb.holds("instance_of", found, Var("C"))
+        if name != placeholder:
             for pred, args in kb.facts():
                 if placeholder not in args:
                     continue
                 changes.append(("retract", pred, tuple(args)))
-                if pred == "instance_of" and (known_already or truth_cls):
+                if pred == "instance_of":
                     continue
-                changes.append(("tell", pred, tuple(found if a == placeholder else a for a in args)))
-            if not known_already and truth_cls:
-                changes.append(("tell", "instance_of", (found, truth_cls)))
-            self.alias[placeholder] = found
+                changes.append(("tell", pred, tuple(name if a == placeholder else a for a in args)))
+            self.alias[placeholder] = name
         for pred in ("on", "in", "held_by", "maybe_on", "maybe_in"):
-            for row in kb.ask(pred, found, Var("S")):
-                changes.append(("retract", pred, (found, row["S"])))
-        changes.append(("tell", relation, (found, place)))
-        self._commit(changes, f"identify {placeholder} as {found}")
-        region = self._true_region(found)
-        if region is not None:
-            self.geometry[found] = region
-        self.narrate(f"Sandy sees {found} {relation} {place}"
-                     + (f" (the {placeholder} it was looking for)" if found != placeholder else ""))
-        self._revise_typicality(found, place)
+            for row in kb.ask(pred, name, Var("S")):
+                changes.append(("retract", pred, (name, row["S"])))
+        changes.append(("tell", relation, (name, place)))
+        self._commit(changes, f"identify {placeholder} as {name}")
+        if not isinstance(found, str):
+            self._place_seen(name, found)
+        self.belief_epoch += 1
+        self.narrate(f"Sandy sees {name} {relation} {place}"
+                     + (f" (the {placeholder} it was looking for)" if name != placeholder else ""))
+        self._revise_typicality(name, place)
+
+    def _entity_for(self, found: Any, placeholder: str) -> str:
+        """The known entity a detection is (phi_ISM's gate, class and colour), else the
+        placeholder."""
+        import math
+
+        if isinstance(found, str):
+            return found
+        gate = self.association_radius()
+        best: tuple[float, str] | None = None
+        for name, region in self.geometry.items():
+            if name in (placeholder, "robot") or name in self.tracked_people():
+                continue
+            cls = self.kb.class_of(name)
+            if cls is None or not (cls == found.cls or self.kb.kind_of(found.cls, cls)
+                                   or self.kb.kind_of(cls, found.cls)):
+                continue
+            colour = found.prop("color")
+            known = self.kb.ask_one("color", name, Var("V"))
+            if colour and known and str(known["V"]) != colour:
+                continue
+            c = region.geometry.centroid
+            d = math.dist((c.x, c.y), found.center)
+            if d <= gate and (best is None or (d, name) < best):
+                best = (d, name)
+        return placeholder if best is None else best[1]
+
+    def _place_seen(self, name: str, det: Any) -> None:
+        """Put what a detection shows of ``name`` into the semantic map (M_s and P_s)."""
+        from kbengine.semantic_map.events import SOURCE_RECOGNITION, Event
+
+        colour = det.prop("color")
+        label = f"{colour} {det.cls}" if colour else det.cls
+        event = Event(label.replace("_", " "), det.polygon, SOURCE_RECOGNITION, self.world.time,
+                      heading=det.heading, entity=name)
+        self._map_events([event], [det])
+
+    def _verify(self, name: str) -> bool:
+        """After arriving where ``name`` is believed to be: look at it. Seen there (a
+        detection of its class within the association gate): its geometry is updated and
+        True. Not seen: the robot looks around; if something of its class is seen elsewhere
+        the map is revised to where it is (phi_ISM re-finds a lost entity by class), and the
+        result is False so that the plan is made again from the revised map."""
+        region = self.geometry.get(name)
+        cls = self.kb.class_of(name)
+        if region is None or cls is None or name in self.tracked_people():
+            return True
+        if {"location", "wall", "door"} & set(self.kb.type_of(name)):
+            return True
+        seen = [d for d in self.look_at(name) if self._entity_for(d, "") == name]
+        if seen:
+            self._place_seen(name, seen[0])
+            return True
+        self.narrate(f"Sandy does not see {name} where it believed it to be")
+        sm = self._semantic_map()
+        sm.drop_geometry(name)
+        sm.lost.add(name)
+        changes = [("retract", p, (name, row["S"])) for p in ("on", "in")
+                   for row in self.kb.ask(p, name, Var("S"))]
+        if changes:
+            self._commit(changes, f"forget where {name} is")
+        lost = self.geometry.pop(name)
+        self.belief_epoch += 1
+        self.observe()
+        if name in self.geometry:
+            c = self.geometry[name].geometry.centroid
+            self.narrate(f"Sandy revises its map: {name} is at ({c.x:.2f}, {c.y:.2f})")
+        else:
+            self.geometry[name] = lost  # nothing of its class in sight: keep the old belief
+            sm.lost.discard(name)
+            self.belief_epoch += 1
+        return False
 
     def _commit(self, changes: Sequence[tuple[str, str, tuple[Any, ...]]], what: str) -> bool:
         """Apply changes as one checked transaction; narrate the violations of a rollback."""
@@ -80,31 +152,34 @@ class Revision(RobotBase):
         self.narrate(f"Sandy learns that {owner or 'someone'} misplaces {cls.replace('_', ' ')}s: "
                      f"{place} sometimes holds them")
 
-    def _look_for(self, obj: str, place: str) -> str | None:
+    def _look_for(self, obj: str, place: str) -> Any:
         """Look at ``place`` with the camera for ``obj`` (or, for a placeholder, anything
-        of its class, with subsumption); return the name of what was recognised."""
+        of its class, with subsumption); the detection of what was recognised, or None.
+
+        At a container believed near, the robot looks inside too. A detection that is a
+        known entity other than ``obj`` (phi_ISM's association) is not the one sought.
+        """
         from shapely.geometry import Point
 
         row = self.kb.ask_one("instance_of", obj, Var("C"))
         sought = str(row["C"]) if row else None
-        place_region = self.geometry.get(place) or self._true_region(place)
+        place_region = self.geometry.get(place)
         detections = list(self.world.camera(self.rng))
-        if self.world.has(place) and self.world.entity(place).is_container \
-                and self.world.holds(f"near(robot, {place})"):
-            # at a container the robot looks inside: what it holds is seen too
-            for name in self.world.contents(place):
-                ent = self.world.entity(name)
-                detections.append(sim2d.Detection(ent.cls, ent.center, ent.size, ent.heading, name))
-        for det in detections:
+        if place_region is not None and self.beliefs.is_container(place) \
+                and self.believed_near(place, 1.0):
+            c = place_region.geometry.centroid
+            detections += self.world.look_into((c.x, c.y), self.rng)
+        colour = self.kb.ask_one("color", obj, Var("V"))
+        for det in sorted(detections, key=lambda d: -d.confidence):
             if place_region is not None and \
                     place_region.geometry.distance(Point(det.center[0], det.center[1])) > 0.3:
                 continue
-            if det.truth == obj:
-                return obj
-            if sought and det.cls and (det.cls == sought or self.kb.subclass_of(det.cls, sought)):
-                if det.truth and det.truth != obj and self.kb.holds("instance_of", det.truth, Var("C")) \
-                        and det.truth not in self.alias.values():
-                    continue  # already known as another entity: not the one sought
-                return det.truth or obj
+            if not (sought and (det.cls == sought or self.kb.subclass_of(det.cls, sought))):
+                continue
+            if colour and det.prop("color") not in (None, str(colour["V"])):
+                continue
+            known = self._entity_for(det, obj)
+            if known != obj and known not in self.alias.values():
+                continue  # already known as another entity: not the one sought
+            return det
         return None
-

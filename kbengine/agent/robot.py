@@ -4,7 +4,11 @@ sense -> events -> phi_ISM -> commands -> grounding (Alg. 5) -> planning -> Petr
 executed in sim2d -> effects, sensing results and failures back into the KB -> replan.
 
 The :class:`Robot` owns one simulated world (the ground truth) and one knowledge base (the
-robot's beliefs); they differ, and the scenario runner checks both. Knowledge revision
+robot's beliefs); they differ, and the scenario runner checks both. The robot's
+perception, beliefs and actions never read the world's truth: its sensors report
+detections that name nothing, it associates them with what it knows, and its actions go
+where it believes things are (:class:`kbengine.agent.scene.BelievedScene`); the world only
+decides what really happens. Knowledge revision
 (thesis 1.1): when a search finds the sought object missing where it was believed or
 usually stored, the negative observation enters the KB (``not_on/2``), the next candidate
 place (by typicality and subsumption) is planned for, and when the object turns up
@@ -31,6 +35,7 @@ from kbengine.agent.outcomes import CommandOutcome, StepOutcome
 from kbengine.agent.perception import Perception
 from kbengine.agent.planning_snapshot import build as build_snapshot
 from kbengine.agent.revision import Revision
+from kbengine.agent.scene import BelievedScene
 from kbengine.agent.understanding import Understanding
 from kbengine.errors import KBError
 from kbengine.kb.engine import KnowledgeBase
@@ -45,6 +50,9 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
     """Sandy: the agent of thesis Alg. 1 over a simulated world and a Prolog KB.
 
     ``narrate`` receives one line per thing the robot believes, decides or does.
+    ``qsr_on`` chooses the geometry the grounder's spatial reasoning uses: the entities'
+    M_s (``"ms"``, default) or the P_s approximation of the semantic map (``"ps"``,
+    thesis 6.2.1).
     """
 
     def __init__(
@@ -59,6 +67,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         kb: KnowledgeBase | None = None,
         skip_knowledge: bool = False,
         event_log: Path | None = None,
+        qsr_on: str = "ms",
     ) -> None:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else seed
@@ -73,8 +82,15 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             from sim2d.affordance import AffordanceLibrary
 
             self.affordances = AffordanceLibrary.default(seed=self.seed)
+        if qsr_on not in ("ms", "ps"):
+            raise KBError(f"qsr_on must be 'ms' or 'ps', got {qsr_on!r}")
+        self.qsr_on = qsr_on
         self.geometry: dict[str, qsr.Region] = {}
-        self.beliefs = Beliefs(self.kb, self.world, self.geometry)
+        self.beliefs = Beliefs(self.kb, self.geometry)
+        self.scene = BelievedScene(self)
+        self.provenance: dict[str, list[int]] = {}
+        self.belief_epoch = 0
+        self._tracker_rng = np.random.default_rng([self.seed, 17])
         self.smap: Any = None
         self.event_log = event_log
         self._log: Any = None
@@ -106,7 +122,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             load_knowledge(self.kb, knowledge, entities=entities + walls,
                            people=[dict(p) for p in world.get("people", [])])
         for name in self.kb.instances():
-            region = self._true_region(name)
+            region = self._told_region(name)
             if region is not None:
                 self.geometry[name] = region
         self.geometry["robot"] = self._robot_region()
@@ -194,7 +210,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
 
     def snapshot(self) -> planner.Snapshot:
         """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
-        return build_snapshot(self.beliefs, near=lambda n: self.world.holds(f"near(robot, {n})"))
+        return build_snapshot(self.beliefs, near=self.believed_near)
 
     def write_artifacts(self, out: Path) -> list[Path]:
         """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""

@@ -83,13 +83,13 @@ class Understanding(RobotBase):
         pending, self.pending = self.pending, None
         self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
         self._refresh_dynamic_geometry()
-        result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
+        result = dialogue.resolve_answer(pending.result, text, self.kb, self.grounding_geometry(),
                                          lexicon=self.lexicon, use_qsr=self.use_qsr)
         return self._after_grounding(result, pending.parse, pending.speaker, pending.utterance)
 
     def _understand(self, parsed: Any, *, speaker: str | None, utterance: str) -> CommandOutcome:
         self._refresh_dynamic_geometry()
-        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+        result = grounding_mod.ground(parsed, self.kb, self.grounding_geometry(), speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         return self._after_grounding(result, parsed, speaker, utterance)
 
@@ -143,7 +143,7 @@ class Understanding(RobotBase):
         self.lexicon = Lexicon.from_kb(self.kb)
         parsed = parse(text, self.lexicon)
         self._refresh_dynamic_geometry()
-        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+        result = grounding_mod.ground(parsed, self.kb, self.grounding_geometry(), speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         out: dict[str, Any] = {"parse": parsed, "grounding": result, "goals": [], "plan": None, "net": None}
         status = getattr(result.status, "value", str(result.status)).lower()

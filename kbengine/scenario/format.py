@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from kbengine.errors import ScenarioError
+from kbengine.kb.capabilities import CAPABILITIES
 
 __all__ = [
     "ACTION_KEYS",
@@ -43,7 +44,7 @@ EXPECT_KEYS = ("status", "says", "grounded", "plan", "kb", "kb_not", "world", "w
 #: The values of ``expect.status``.
 STEP_STATUSES = ("done", "failed", "asked", "learned", "rejected", "not_understood")
 
-KNOWLEDGE_KEYS = ("classes", "known", "facts", "words")
+KNOWLEDGE_KEYS = ("classes", "known", "facts", "words", "affords", "believed")
 TOP_KEYS = ("name", "seed", "world", "knowledge", "steps", "description")
 
 
@@ -248,6 +249,30 @@ def _check_knowledge(c: _Checker, knowledge: Any, names: set[str]) -> None:
     facts = knowledge.get("facts", [])
     if not isinstance(facts, list) or not all(isinstance(f, str) for f in facts):
         c.problem(("knowledge", "facts"), "not a list of strings", '["pred(a, b)", ...] in Prolog syntax')
+    affords = knowledge.get("affords", {})
+    if not isinstance(affords, dict):
+        c.problem(("knowledge", "affords"), "not a table", "{ class = [capability, ...] }")
+    else:
+        for cls, caps in affords.items():
+            if not isinstance(caps, list) or not all(x in CAPABILITIES for x in caps):
+                c.problem(("knowledge", "affords", cls), f"{caps!r} is not a list of capabilities",
+                          "[" + ", ".join(CAPABILITIES) + "]")
+    believed = knowledge.get("believed", {})
+    if not isinstance(believed, dict):
+        c.problem(("knowledge", "believed"), "not a table", "{ name = { center = [x, y] } }")
+    else:
+        for name, where in believed.items():
+            if name not in names:
+                c.problem(("knowledge", "believed", name), f"{name!r} is not an entity of the world",
+                          "a known entity")
+            ok = (isinstance(where, dict) and set(where) <= {"center", "heading"}
+                  and isinstance(where.get("center", [0, 0]), list)
+                  and len(where.get("center", [0, 0])) == 2
+                  and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                          for v in [*where.get("center", [0, 0]), where.get("heading", 0)]))
+            if not ok:
+                c.problem(("knowledge", "believed", name), f"{where!r} is not a believed pose",
+                          "{ center = [x, y], heading = degrees } (heading optional)")
     words = knowledge.get("words", {})
     if not isinstance(words, dict):
         c.problem(("knowledge", "words"), "not a table", "{ target = [word, ...] }")

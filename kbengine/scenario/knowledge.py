@@ -20,6 +20,7 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from kbengine.errors import KBError, KBInputError
+from kbengine.kb.capabilities import CAPABILITIES
 from kbengine.kb.terms import Change, is_name
 
 if TYPE_CHECKING:
@@ -31,7 +32,7 @@ __all__ = ["ENTITY_KEYS", "entity_changes", "knowledge_changes", "load_knowledge
 ENTITY_KEYS = frozenset({"name", "class", "center", "size", "heading", "polygon", "on", "in",
                          "held_by", "points", "thickness", "pose", "attention"})
 _PLACEMENT = ("on", "in", "held_by")
-_SECTION_KEYS = frozenset({"classes", "known", "facts", "words"})
+_SECTION_KEYS = frozenset({"classes", "known", "facts", "words", "affords", "believed"})
 
 
 def _value(v: Any) -> Any:
@@ -146,6 +147,15 @@ def knowledge_changes(kb: KnowledgeBase, section: Mapping[str, Any], *,
             raise KBInputError(f"knowledge.words.{target}: expected a list of words")
         for w in ws:
             changes.append(Change.tell("lexical_reference", w, target))
+    affords = section.get("affords", {})
+    if not isinstance(affords, Mapping):
+        raise KBInputError("knowledge.affords: expected a table {class = [capability, ...]}")
+    for cls, caps in affords.items():
+        if not isinstance(caps, list) or not all(c in CAPABILITIES for c in caps):
+            raise KBInputError(f"knowledge.affords.{cls}: expected a list of capabilities "
+                               f"({', '.join(CAPABILITIES)})")
+        for cap in caps:  # a class's capabilities: what the robot may do with its instances
+            changes.append(Change.tell("affords", cls, cap))
     return changes
 
 

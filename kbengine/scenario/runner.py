@@ -15,6 +15,12 @@ from typing import Any
 
 from kbengine.agent.robot import Robot, StepOutcome
 from kbengine.errors import KBError
+from kbengine.scenario.association import (
+    association,
+    translate_goal,
+    world_names,
+    world_to_robot,
+)
 from kbengine.scenario.format import Scenario, Step
 
 __all__ = ["ScenarioReport", "StepReport", "check_expectations", "run_scenario"]
@@ -48,6 +54,9 @@ class ScenarioReport:
     name: str
     steps: list[StepReport]
     trace: str = ""
+    association: dict[str, str] = field(default_factory=dict)
+    """World entity -> the robot's entity for it, where the names differ (the runner
+    matched them by the detections the robot recorded)."""
 
     @property
     def passed(self) -> bool:
@@ -57,32 +66,48 @@ class ScenarioReport:
     def as_json(self) -> dict[str, Any]:
         """The scenario as ``sandy run --json`` prints it."""
         return {"file": self.file, "name": self.name, "passed": self.passed,
+                "association": dict(self.association),
                 "steps": [s.as_json() for s in self.steps]}
 
 
 def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[str]:
-    """The expectations of ``step`` that do not hold, each said in words."""
+    """The expectations of ``step`` that do not hold, each said in words.
+
+    Expectations name world entities; the robot names what it perceived itself. Grounded
+    roles and KB goals are compared through the association the robot recorded (each of
+    its entities remembers the detections it was built from; the world's evaluation
+    record says where those came from: :mod:`kbengine.scenario.association`).
+    """
     expect: Mapping[str, Any] = step.expect
     unmet: list[str] = []
+    assoc = association(robot)
+    to_robot = world_to_robot(robot)
+    names = world_names(robot)
+    classes = set(robot.kb.classes()) if hasattr(robot.kb, "classes") else set()
+
+    def as_robot(goal: str) -> str:
+        return translate_goal(goal, to_robot, assoc, names, classes)
+
     if "status" in expect and outcome.status != expect["status"]:
         unmet.append(f"status is {outcome.status!r}, expected {expect['status']!r}")
     if "says" in expect and str(expect["says"]).lower() not in outcome.reply.lower():
         unmet.append(f"reply {outcome.reply!r} does not contain {expect['says']!r}")
     for role, entity in dict(expect.get("grounded", {})).items():
         got = outcome.grounded.get(role)
-        if got != entity:
-            unmet.append(f"grounded {role} is {got!r}, expected {entity!r}")
+        if got != entity and assoc.get(got or "") != entity:
+            shown = f"{got!r}" + (f" (= {assoc[got]})" if got in assoc else "")
+            unmet.append(f"grounded {role} is {shown}, expected {entity!r}")
     if "plan" in expect:
         want = [_norm(a) for a in expect["plan"]]
         got = [_norm(a) for a in outcome.plan[: len(want)]]
         if got != want:
             unmet.append(f"plan begins {outcome.plan[: len(want)]}, expected {list(expect['plan'])}")
     for goal in expect.get("kb", []):
-        if not _kb_holds(robot, goal):
-            unmet.append(f"kb: {goal} does not hold")
+        if not _kb_holds(robot, as_robot(goal)):
+            unmet.append(f"kb: {goal} does not hold" + _as_said(goal, as_robot(goal)))
     for goal in expect.get("kb_not", []):
-        if _kb_holds(robot, goal):
-            unmet.append(f"kb_not: {goal} holds")
+        if _kb_holds(robot, as_robot(goal)):
+            unmet.append(f"kb_not: {goal} holds" + _as_said(goal, as_robot(goal)))
     for fact in expect.get("world", []):
         if not robot.world.holds(fact):
             unmet.append(f"world: {fact} does not hold")
@@ -92,6 +117,10 @@ def check_expectations(robot: Robot, step: Step, outcome: StepOutcome) -> list[s
     if "max_time" in expect and outcome.time > float(expect["max_time"]) + 1e-9:
         unmet.append(f"took {outcome.time:.1f} s, expected at most {float(expect['max_time']):g} s")
     return unmet
+
+
+def _as_said(goal: str, translated: str) -> str:
+    return "" if goal == translated else f" (in the robot's names: {translated})"
 
 
 def _norm(action: str) -> str:
@@ -130,7 +159,12 @@ def run_scenario(
                 narrate(f"  EXPECTATION NOT MET: {u}")
     if robot._log is not None:
         robot._log.close()
-    report = ScenarioReport(str(scenario.path or scenario.name), scenario.name, reports, trace.getvalue())
+    matched = {w: r for w, r in sorted(world_to_robot(robot).items()) if w != r}
+    if narrate and matched:
+        narrate("(runner) world entities matched to the robot's by the detections it "
+                "recorded: " + ", ".join(f"{w} = {r}" for w, r in matched.items()))
+    report = ScenarioReport(str(scenario.path or scenario.name), scenario.name, reports,
+                            trace.getvalue(), matched)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "trace.jsonl").write_text(report.trace, encoding="utf-8")

@@ -28,7 +28,9 @@ generatePredicate (6.1.2: "string matching between the labels and the classes")
 Data association
     an event refers to a known entity when it names it, when the source names it
     (``event.entity``), or when a known entity of a compatible class (one a kind of the
-    other) has its M_s centroid within the association radius (nearest wins); an entity
+    other) and no contradicting property (a colour) has its M_s centroid within the
+    association radius (nearest wins; the robot sets the radius from its sensors' noise
+    model); an entity
     recorded as lost (see below) of a compatible class is re-found by an observation of
     that class anywhere, and so is an entity told to be on/in the thing the observation
     lies on but never seen. A re-observed entity's old P_s, M_s and support relations are
@@ -165,6 +167,15 @@ def _compatible(kb: KnowledgeBase, a: str, b: str) -> bool:
     return a == b or kb.kind_of(a, b) or kb.kind_of(b, a)
 
 
+def _properties_agree(kb: KnowledgeBase, name: str, match: LabelMatch) -> bool:
+    """No property the label states (a colour) contradicts what is known of ``name``."""
+    for key, value in match.properties:
+        known = {str(b["V"]) for b in kb.ask(key, name, Var("V"))}
+        if known and str(value) not in known:
+            return False
+    return True
+
+
 def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match: LabelMatch, radius: float) -> str | None:
     if event.entity is not None:
         return event.entity
@@ -178,11 +189,11 @@ def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match:
         rec = sm.entities[name]
         if rec.cls not in seen:
             seen[rec.cls] = _compatible(sm.kb, rec.cls, match.cls)
-        if seen[rec.cls]:
+        if seen[rec.cls] and _properties_agree(sm.kb, name, match):
             return name
     for name in sorted(sm.lost):
         cls = sm.kb.class_of(name)
-        if cls is not None and _compatible(sm.kb, cls, match.cls):
+        if cls is not None and _compatible(sm.kb, cls, match.cls) and _properties_agree(sm.kb, name, match):
             return name
     # an entity believed on/in the thing the observation lies on, whose M_s is unknown
     # (knowledge told, never seen): seeing one of its class there is seeing it

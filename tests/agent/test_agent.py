@@ -13,6 +13,7 @@ import pytest
 
 from kbengine.agent.robot import Robot
 from kbengine.kb import Var
+from kbengine.scenario.association import association
 from kbengine.scenario.format import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -49,10 +50,14 @@ def test_revision_after_the_sandy_command() -> None:
         outcome = sandy.do_step(step)
     assert outcome.status == "done"
     assert [p[0] for p in sandy.plans] == ["goto(platform_a)", "goto(platform_b)"]
-    assert sandy.kb.holds("not_on", "sd1", "platform_a")
+    # the robot names what it found itself; the runner's association says it is sd1
+    assoc = association(sandy)  # (platforms it looked at keep their told names)
+    assert {k: v for k, v in assoc.items() if k != v} == {"slotted_screwdriver_1": "sd1"}
+    assert sandy.kb.holds("not_on", "slotted_screwdriver_1", "platform_a")
+    assert sandy.kb.holds("held_by", "slotted_screwdriver_1", "daniele")
     assert sandy.kb.holds("misplaces", "daniele", "slotted_screwdriver")
     assert sandy.kb.holds("sometimes_stores", "platform_b", "slotted_screwdriver")
-    assert not sandy.kb.holds("instance_of", "slotted_screwdriver_1", Var("C"))  # bound to sd1
+    assert "sd1" not in sandy.kb.instances()  # nothing told it the world's name
     assert sandy.kb.is_consistent()
     records = [json.loads(line) for line in trace.getvalue().splitlines()]
     assert {r["kind"] for r in records} >= {"step", "plan", "action", "outcome"}
@@ -160,7 +165,8 @@ def test_motion_to_a_region_ends_inside_it(text: str, relation: str, ground: str
     spatial = robot("spatial")
     out = spatial.hear(text, speaker="daniele")
     assert out.status == "done", out.failures
-    result = qsr.evaluate(relation, spatial._robot_region(), [spatial._true_region(ground)])
+    truth = qsr.Region(ground, spatial.world.footprint(ground), spatial.world.front_heading(ground))
+    result = qsr.evaluate(relation, spatial._robot_region(), [truth])
     assert result.holds, result.explanation
 
 

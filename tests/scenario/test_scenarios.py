@@ -82,7 +82,7 @@ def test_a_recorded_session_replays_to_the_same_semantic_map(tmp_path: Path) -> 
     assert {e.source for e in events} >= {"speech+pointing", "recognition"}
     fresh = Robot(scenario, affordances=False)
     sm = fresh._semantic_map()
-    replay(sm, events, Robot.mapping_config())
+    replay(sm, events, fresh.mapping_config())
     played = Robot(scenario, affordances=False)
     for step in scenario.steps:
         played.do_step(step)
