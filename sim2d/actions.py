@@ -452,6 +452,8 @@ def _approach_pose(world: World, beliefs: Beliefs, name: str,
     support, seen = b.on or b.in_, {name}
     root = None
     while support is not None and support not in seen and support in beliefs.entities:
+        if beliefs.entities[support].kind in (EntityKind.AREA, EntityKind.DOOR):
+            break  # a room holds furniture; it is not a support to stand clear of
         seen.add(support)
         root = beliefs.entities[support]
         support = root.on or root.in_
@@ -460,14 +462,8 @@ def _approach_pose(world: World, beliefs: Beliefs, name: str,
         if heading is None:
             heading = root.heading
     line = None
-    if b.kind == EntityKind.WALL:
-        from shapely.geometry import LineString
-
-        minx, miny, maxx, maxy = b.footprint.bounds
-        if b.heading is None and maxx - minx >= maxy - miny:
-            line = LineString([(minx, (miny + maxy) / 2), (maxx, (miny + maxy) / 2)])
-        elif b.heading is None:
-            line = LineString([((minx + maxx) / 2, miny), ((minx + maxx) / 2, maxy)])
+    if b.kind == EntityKind.WALL:  # the nearest point of the wall's outline
+        line = b.footprint.boundary
     return world.reachable_pose_at(b.footprint, b.center, heading, kind=b.kind, body=body,
                                    line=line, resolution=resolution)
 

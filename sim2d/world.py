@@ -984,7 +984,7 @@ class World:
         The geometry is whatever the caller believes: ``footprint`` and ``anchor`` (its
         centre), ``heading`` its front normal (None: approach from the robot's side),
         ``body`` the footprint to stand clear of (an item's support with it), ``line`` a
-        wall's centre line. The world only says which cells are free and reachable.
+        wall's centre line or outline (the point nearest the robot is approached). The world only says which cells are free and reachable.
         """
         grid, blocked = self.navigation_mask(resolution)
         reach = self.reachable_mask(blocked, grid)
@@ -1012,9 +1012,11 @@ class World:
         anchor = (float(anchor[0]), float(anchor[1]))
         if kind == "person":
             standoff = max(standoff, 0.6)
-        if line is not None:
+        if line is not None:  # a wall: the point of it nearest the robot
+            from shapely.ops import nearest_points
+
             rx, ry, _ = self.robot_pose()
-            p = line.interpolate(line.project(Point(rx, ry)))
+            p = nearest_points(line, Point(rx, ry))[0]
             anchor = (p.x, p.y)
             heading = None
         if heading is None:
@@ -1032,7 +1034,7 @@ class World:
             ray = LineString([anchor, (anchor[0] + 20 * dx, anchor[1] + 20 * dy)])
             inter = ray.intersection(body_fp)
             exit_d = 0.0
-            if not inter.is_empty:
+            if not inter.is_empty and line is None:  # (a wall's anchor is on its surface)
                 exit_d = max(Point(anchor).distance(Point(q)) for q in _coords(inter))
             for s in standoffs:
                 if s < 0.05:

@@ -90,7 +90,8 @@ class KBAction:
         else:
             affordances = self.robot.affordances
             if self.action_name == "goto" and args[0] in self.robot._regions:
-                affordances = RegionPose(self.robot._regions[args[0]], affordances)
+                affordances = RegionPose(self.robot._regions[args[0]], affordances,
+                                         other=self.robot._between.get(args[0]))
             self.inner = sim2d.make_action(self.robot.world, self.action_name, args,
                                            affordances=affordances, beliefs=self.robot.scene)
         self.inner.start()
@@ -158,15 +159,22 @@ class RegionPose:
     OFFSETS = {"left_of": 90.0, "right_of": -90.0, "behind": 180.0, "in_front_of": 0.0}
     CLEARANCE = 0.55
 
-    def __init__(self, relation: str, fallback: Any) -> None:
+    def __init__(self, relation: str, fallback: Any, other: str | None = None) -> None:
         self.relation = relation
         self.fallback = fallback
+        self.other = other
 
     def best_pose(self, world: Any, action: str, args: tuple[str, ...],
                   beliefs: Any = None) -> tuple[float, float, float] | None:
         import math
 
         ground = beliefs.entities.get(args[0]) if beliefs is not None else None
+        if action == "goto" and self.relation == "between" and ground is not None \
+                and self.other in beliefs.entities:
+            # midway between where the two grounds are believed to be, facing the first
+            (ax, ay), (bx, by) = ground.center, beliefs.entities[self.other].center
+            x, y = (ax + bx) / 2, (ay + by) / 2
+            return (x, y, math.degrees(math.atan2(ay - y, ax - x)))
         if action != "goto" or self.relation not in self.OFFSETS or ground is None:
             return self.fallback.best_pose(world, action, args, beliefs) if self.fallback else None
         footprint = ground.footprint  # where the ground is believed to be

@@ -66,6 +66,8 @@ class RobotBase:
     qsr_on: str
     _tracker_rng: np.random.Generator
     _failed_steps: set[tuple[str, Any]]
+    _signatures: dict[str, tuple[Any, ...]]
+    _last_failure: str | None
     lexicon: Lexicon
     smap: Any
     event_log: Path | None
@@ -80,6 +82,7 @@ class RobotBase:
     _speaker: str | None
     _failure: str | None
     _regions: dict[str, str]
+    _between: dict[str, str]
     _followed: set[str]
 
 

@@ -15,7 +15,30 @@ from kbengine.agent.outcomes import CommandOutcome
 from kbengine.errors import KBError
 from kbengine.kb.terms import Var
 
-__all__ = ["Execution"]
+__all__ = ["Execution", "between_grounds"]
+
+
+def between_grounds(frames: Sequence[Any], regions: Mapping[str, str],
+                    resolve: Any = None) -> dict[str, str]:
+    """"go between platform A and platform B": the second ground of each ``between``
+    region, from the parsed referring expressions: a name, or what ``resolve(expr)``
+    makes of it (the only known instance of its class), else nothing."""
+    out: dict[str, str] = {}
+    grounded = [g for g, r in regions.items() if r == "between"]
+    for frame in frames:
+        for expr in dict(getattr(frame, "elements", {}) or {}).values():
+            for rel in getattr(expr, "relations", []) or []:
+                grounds = list(getattr(rel, "grounds", []))
+                if rel.relation != "between" or len(grounds) != 2:
+                    continue
+                names = [getattr(g, "name", None) or (resolve(g) if resolve else None)
+                         for g in grounds]
+                for first in grounded:
+                    if names[0] == first and names[1]:
+                        out[first] = str(names[1])
+                    elif names[1] == first and names[0]:
+                        out[first] = str(names[0])
+    return out
 
 #: The most plans tried for one command before giving up (the first plan plus replans).
 MAX_PLANS = 8
@@ -48,6 +71,11 @@ class Execution(RobotBase):
         self._introduce_hypotheticals(hypothetical)
         # "move to the left of the table": the goal is a region around a ground entity
         self._regions = {ground: relation for relation, ground in (getattr(result, "regions", {}) or {}).values()}
+        self._between = between_grounds(frames, self._regions, self._unique_instance)
+        for ground in [g for g, r in self._regions.items() if r == "between" and g not in self._between]:
+            reply = f"I cannot tell what {ground} is to be between: name both things"
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome("rejected", reply, grounded=roles)
         self._followed = set()
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
@@ -60,6 +88,10 @@ class Execution(RobotBase):
             status, plan_strings, fails = self._achieve(goals, hypothetical, speaker, deadline)
             first_plan = first_plan or plan_strings
             failures += fails
+            if status == "refused":
+                grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+                return CommandOutcome("rejected", fails[-1], grounded=grounded, plan=first_plan,
+                                      failures=failures)
             if status != "done":
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
                 reply = "I could not do it: " + (fails[-1] if fails else "no plan")
@@ -75,13 +107,19 @@ class Execution(RobotBase):
         first: list[str] = []
         failures: list[str] = []
         self._failed_steps = set()
+        self._signatures = {}
         for attempt in range(MAX_PLANS):
             goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
             if all(self._goal_believed(g) for g in goals):
                 return "done", first, failures
             snapshot = self.snapshot()
             self.last_snapshot, self.last_goals = snapshot, list(goals)
-            result = planner.solve(snapshot, goals, timeout=20.0)
+            try:
+                result = planner.solve(snapshot, goals, timeout=20.0)
+            except planner.PlanningValueError as exc:  # a goal the domain cannot express
+                failures.append(f"I cannot do that: {exc}")
+                self.narrate(f"Sandy refuses: {failures[-1]}")
+                return "refused", first, failures
             status = result.status.name.lower() if hasattr(result.status, "name") else str(result.status)
             if status != "solved":
                 failures.append(f"no plan for {', '.join(fmt_fact(g) for g in goals)}: "
@@ -91,10 +129,9 @@ class Execution(RobotBase):
             plan_strings = [planner.format_action(a) for a in result.actions]
             repeat = self._repeats_failure(plan_strings)
             if repeat is not None:
-                failures.append(f"the new plan repeats {repeat}, which failed on the same "
-                                "beliefs")
-                failures.append(self._stop_holding())
-                self.narrate(f"Sandy stops: {failures[-2]}; {failures[-1]}")
+                failures.append(f"{repeat} failed and nothing I observed since changes it "
+                                f"({self._last_failure or 'it failed'}); {self._stop_holding()}")
+                self.narrate(f"Sandy stops: {failures[-1]}")
                 return "failed", first or plan_strings, failures
             self.plans.append(plan_strings)
             first = first or plan_strings
@@ -120,6 +157,14 @@ class Execution(RobotBase):
                 return "failed", first, failures
             self.narrate(f"Sandy replans from what it knows now ({failure})")
         return "failed", first, failures + ["too many replans"]
+
+    def _unique_instance(self, expr: Any) -> str | None:
+        """The only known instance of a referring expression's head class, or None."""
+        head = getattr(expr, "head", None)
+        if not head:
+            return None
+        names = [n for n in self.kb.instances(head) if n != "robot"]
+        return names[0] if len(names) == 1 else None
 
     def _repeats_failure(self, plan: Sequence[str]) -> str | None:
         """The first step of ``plan`` that already failed on the same beliefs, or None."""
@@ -210,9 +255,9 @@ class Execution(RobotBase):
         if name == "goto":
             target = args[0]
             ok = self.believed_near(target) if target in self.geometry else True
-            if ok and self._regions.get(target) is None and not self._verify(target):
+            if ok and not self._verify(target):
                 self._failure = f"{call}: {target} is not where it was believed to be"
-                self._failed_steps.add((call, self._belief_signature(call)))
+                self._failed_steps.add((call, self._started_on(call)))
                 return False
         elif name in ("pick", "take_out", "receive"):
             ok = self.world.robot.holding is not None
@@ -243,6 +288,8 @@ class Execution(RobotBase):
                 pose = None
             if pose is not None:
                 detail = f" -- the afforded pose is ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.0f}°)"
+        self._signatures[f"{name}({', '.join(args)})"] = self._belief_signature(
+            f"{name}({', '.join(args)})")
         self.narrate(f"Sandy starts {name}({', '.join(args)}){detail}")
         self.trace.write("action", self.world.time, event="start", action=name, args=list(args))
 
@@ -289,10 +336,12 @@ class Execution(RobotBase):
         replan repeating it unchanged is not tried."""
         call = f"{name}({', '.join(args)})"
         self._failure = f"{call} failed: {reason}"
+        self._last_failure = reason
         self.narrate(f"Sandy: {self._failure}")
         self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
+        signature = self._started_on(call)
         self._revise_gripper(args[0] if args else None)
-        self._failed_steps.add((call, self._belief_signature(call)))
+        self._failed_steps.add((call, signature))
         self.belief_epoch += 1
         if name in ("search", "pick", "take_out") and kind in self.ABSENCE_FAILURES:
             obj, place = args
@@ -322,6 +371,11 @@ class Execution(RobotBase):
                         tx.retract(pred, obj, row["S"])
                 tx.tell("held_by", obj, "robot")
             self.narrate(f"Sandy feels {obj} still in its hand")
+
+    def _started_on(self, call: str) -> tuple[Any, ...]:
+        """The beliefs a step relied on when it started (now, if it never started); each
+        start's record is used once."""
+        return self._signatures.pop(call, None) or self._belief_signature(call)
 
     def _belief_signature(self, call: str) -> tuple[Any, ...]:
         """What the robot believed of a step's arguments: where each is (its geometry,

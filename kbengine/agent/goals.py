@@ -55,11 +55,14 @@ class Goals(RobotBase):
         goal = frame_roles.get("Goal")
         person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
         if name in ("Bringing", "Giving"):
-            if goal and self._is_area(goal):  # "take it to the bathroom": carry it there
-                return [("holding", theme), ("robot_at", goal)] if theme else []
-            if goal and goal not in self.tracked_people() and goal != speaker:
-                return [self._placement_goal(theme, goal)] if theme else []
+            people = self.tracked_people()
             target = person or goal or speaker
+            if target and target not in people and target != speaker:
+                # "bring the hammer to platform A": carry it there (into a room, onto or
+                # into a thing)
+                if self._is_area(target):
+                    return [("holding", theme), ("robot_at", target)] if theme else []
+                return [self._placement_goal(theme, target)] if theme else []
             return [("held_by", theme, target)] if theme and target else []
         if name == "Placing":
             if not (theme and goal):
@@ -86,8 +89,15 @@ class Goals(RobotBase):
         return []
 
     def _placement_goal(self, theme: str, goal: str) -> tuple[str, ...]:
+        """Where a placing or bringing command leaves its theme: in a container, on a
+        support, or -- next to a portable thing (the book) -- on what that thing is on."""
         if self.beliefs.is_container(goal):
             return ("in", theme, goal)
+        if self.beliefs.is_portable(goal):
+            support = self.beliefs.support_of(goal)
+            if support is not None and support != "robot" and support not in self.tracked_people():
+                self.narrate(f"Sandy puts {theme} next to {goal}: on {support}, which holds it")
+                return ("on", theme, support)
         return ("on", theme, goal)
 
     def _is_area(self, name: str) -> bool:
@@ -130,6 +140,18 @@ class Goals(RobotBase):
         bearing = math.degrees(math.atan2(y - ty, x - tx))
         return abs((bearing - heading + 180.0) % 360.0 - 180.0) <= 45.0
 
+    def _believed_between(self, name: str) -> bool:
+        """The robot within 0.5 m of the midpoint of the two believed grounds."""
+        import math
+
+        other = self._between.get(name)
+        a, b = self.geometry.get(name), self.geometry.get(other or "")
+        if a is None or b is None:
+            return False
+        ca, cb = a.geometry.centroid, b.geometry.centroid
+        x, y, _ = self.world.robot.pose
+        return math.hypot(x - (ca.x + cb.x) / 2, y - (ca.y + cb.y) / 2) <= 0.5
+
     def believed_at(self, name: str) -> bool:
         """The robot's centre inside the believed footprint of a room or area."""
         from shapely.geometry import Point
@@ -150,6 +172,8 @@ class Goals(RobotBase):
         if pred == "robot_at":  # on the believed geometry: the robot checks what it believes
             if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
                 return self.believed_in_front(args[0])
+            if self._regions.get(args[0]) == "between":
+                return self._believed_between(args[0])
             if args[0] in self._regions:
                 ground = self.geometry.get(args[0])
                 return ground is not None and qsr.evaluate(

@@ -205,7 +205,8 @@ class Perception(RobotBase):
         known_classes = {self.kb.class_of(n) for n in self.kb.instances()}
         events, sources = [], []
         sm = self._semantic_map()
-        for det in detections:
+        # the largest first: furniture is mapped before what stands on it (support)
+        for det in sorted(detections, key=lambda d: (-d.size[0] * d.size[1], d.id)):
             if det.cls not in known_classes or det.cls == "person":
                 continue
             colour = det.prop("color")

@@ -32,8 +32,8 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
     types: dict[str, str] = {}
     facts: set[tuple[str, ...]] = set()
     for name in sorted(kb.instances()):
-        if name == "robot" or kb.holds("instance_of", name, "wall"):
-            continue
+        if name == "robot":
+            continue  # (walls are places with a front: "go to the wall")
         row = kb.ask_one("instance_of", name, Var("C"))
         cls = str(row["C"]) if row else "thing"
         root = beliefs.root_of(name)

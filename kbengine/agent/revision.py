@@ -104,6 +104,8 @@ class Revision(RobotBase):
             return True
         self.narrate(f"Sandy does not see {name} where it believed it to be")
         sm = self._semantic_map()
+        on_it = {(p, str(row["X"])) for p in ("on", "in") for row in self.kb.ask(p, Var("X"), name)}
+        before = {x: self.geometry[x] for _, x in on_it if x in self.geometry}
         sm.drop_geometry(name)
         sm.lost.add(name)
         changes = [("retract", p, (name, row["S"])) for p in ("on", "in")
@@ -111,16 +113,43 @@ class Revision(RobotBase):
         if changes:
             self._commit(changes, f"forget where {name} is")
         lost = self.geometry.pop(name)
+        self.scene.changed()
         self.belief_epoch += 1
         self.observe()
-        if name in self.geometry:
-            c = self.geometry[name].geometry.centroid
-            self.narrate(f"Sandy revises its map: {name} is at ({c.x:.2f}, {c.y:.2f})")
-        else:
-            self.geometry[name] = lost  # nothing of its class in sight: keep the old belief
-            sm.lost.discard(name)
-            self.belief_epoch += 1
+        if name not in self.geometry:  # nothing of its class in sight: where it is, is unknown
+            self.narrate(f"Sandy sees no {cls.replace('_', ' ')} around: it no longer knows "
+                         f"where {name} is")
+            return False
+        new = self.geometry[name].geometry.centroid
+        self.narrate(f"Sandy revises its map: {name} is at ({new.x:.2f}, {new.y:.2f})")
+        self._carry_along(name, lost, on_it, before)
         return False
+
+    def _carry_along(self, name: str, old: Any, on_it: set[tuple[str, str]],
+                     before: dict[str, Any]) -> None:
+        """What was believed on/in a thing the robot found elsewhere moved with it, unless
+        the robot saw it since: its geometry follows the thing, and it is on/in it again."""
+        from shapely.affinity import translate
+
+        import qsr
+
+        a, b = old.geometry.centroid, self.geometry[name].geometry.centroid
+        changes: list[tuple[str, str, tuple[Any, ...]]] = []
+        for pred, x in sorted(on_it):
+            if self.beliefs.support_of(x) is None:
+                changes.append(("tell", pred, (x, name)))
+            region = self.geometry.get(x)
+            if region is not None and before.get(x) is region:  # not seen again since
+                moved = translate(region.geometry, b.x - a.x, b.y - a.y)
+                self.geometry[x] = qsr.Region(x, moved, region.heading)
+                rec = self._semantic_map().entities.get(x)
+                if rec is not None:
+                    from dataclasses import replace
+
+                    self._semantic_map().put_geometry(replace(rec, geometry=moved))
+        if changes:
+            self._commit(changes, f"keep what is on {name} with it")
+        self.belief_epoch += 1
 
     def _commit(self, changes: Sequence[tuple[str, str, tuple[Any, ...]]], what: str) -> bool:
         """Apply changes as one checked transaction; narrate the violations of a rollback."""

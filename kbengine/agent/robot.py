@@ -90,6 +90,9 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self.scene = BelievedScene(self)
         self.provenance: dict[str, list[int]] = {}
         self.belief_epoch = 0
+        self._failed_steps: set[tuple[str, Any]] = set()
+        self._signatures: dict[str, tuple[Any, ...]] = {}
+        self._last_failure: str | None = None
         self._tracker_rng = np.random.default_rng([self.seed, 17])
         self.smap: Any = None
         self.event_log = event_log
@@ -104,6 +107,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self._speaker: str | None = None
         self._failure: str | None = None
         self._regions: dict[str, str] = {}
+        self._between: dict[str, str] = {}
         self._followed: set[str] = set()
         self._load_knowledge(skip_knowledge)
         if self.affordances is not None and not skip_knowledge:

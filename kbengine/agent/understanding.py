@@ -156,7 +156,11 @@ class Understanding(RobotBase):
             return out
         snapshot = self.snapshot()
         self.last_snapshot, self.last_goals = snapshot, goals
-        plan = planner.solve(snapshot, goals, timeout=20.0)
+        try:
+            plan = planner.solve(snapshot, goals, timeout=20.0)
+        except planner.PlanningValueError as exc:  # a goal the domain cannot express
+            out["refusal"] = f"I cannot do that: {exc}"
+            return out
         out["plan"] = plan
         if plan.status.name == "SOLVED":
             net = pnp.compile_plan([planner.format_action(a) for a in plan.actions], pnp.default_rules())

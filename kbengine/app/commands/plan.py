@@ -26,6 +26,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
                  "planner": None, "plan_time_s": None, "pnp": None}
     if grounding.question:
         doc["question"] = grounding.question
+    if out.get("refusal"):
+        doc["refusal"] = out["refusal"]
     plan = out["plan"]
     if plan is not None:
         import planner
@@ -60,6 +62,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print(f"{i:3d}. {action}")
         if plan is not None and not doc["plan"]:
             print(f"no plan: {doc.get('plan_status')} {doc.get('reason') or ''}")
+        if doc.get("refusal"):
+            print(f"refused: {doc['refusal']}")
     return 0 if doc["plan"] else 1
 
 
