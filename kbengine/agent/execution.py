@@ -11,9 +11,11 @@ import planner.pnp as pnp
 from kbengine.agent.actions import KBAction
 from kbengine.agent.base import TICK, RobotBase, fmt_fact
 from kbengine.agent.goals import drop_implied
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.errors import KBError
 from kbengine.kb.terms import Var
+from kbengine.language.grounding.result import GroundingResult
+from kbengine.language.parser import Frame
 
 __all__ = ["Execution", "between_grounds"]
 
@@ -64,7 +66,7 @@ class Execution(RobotBase):
     #: near, hand full -- say nothing about where it is).
     ABSENCE_FAILURES = (None, "object_missing", "not_found")
 
-    def execute(self, result: Any, frames: Sequence[Any], speaker: str | None) -> CommandOutcome:
+    def execute(self, result: GroundingResult, frames: Sequence[Frame], speaker: str | None) -> CommandOutcome:
         """Plan the grounded command and run its Petri Net Plan in the world, replanning on failure."""
         roles = dict(result.roles)
         hypothetical = dict(getattr(result, "hypothetical", {}) or {})
@@ -75,12 +77,12 @@ class Execution(RobotBase):
         for ground in [g for g, r in self._regions.items() if r == "between" and g not in self._between]:
             reply = f"I cannot tell what {ground} is to be between: name both things"
             self.narrate(f"Sandy: {reply}")
-            return CommandOutcome("rejected", reply, grounded=roles)
+            return CommandOutcome(CommandStatus.REJECTED, reply, grounded=roles)
         self._followed = set()
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
             reply = "I understood, but I do not know how to do that."
-            return CommandOutcome("failed", reply, grounded=roles, failures=["no goal for this command"])
+            return CommandOutcome(CommandStatus.FAILED, reply, grounded=roles, failures=["no goal for this command"])
         first_plan: list[str] = []
         failures: list[str] = []
         deadline = self.world.time + COMMAND_TIME_LIMIT
@@ -90,17 +92,17 @@ class Execution(RobotBase):
             failures += fails
             if status == "refused":
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
-                return CommandOutcome("rejected", fails[-1], grounded=grounded, plan=first_plan,
+                return CommandOutcome(CommandStatus.REJECTED, fails[-1], grounded=grounded, plan=first_plan,
                                       failures=failures)
             if status != "done":
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
                 reply = "I could not do it: " + (fails[-1] if fails else "no plan")
                 self.narrate(f"Sandy: {reply}")
-                return CommandOutcome("failed", reply, grounded=grounded, plan=first_plan, failures=failures)
+                return CommandOutcome(CommandStatus.FAILED, reply, grounded=grounded, plan=first_plan, failures=failures)
         grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
         reply = "Done."
         self.narrate("Sandy: done.")
-        return CommandOutcome("done", reply, grounded=grounded, plan=first_plan, failures=failures)
+        return CommandOutcome(CommandStatus.DONE, reply, grounded=grounded, plan=first_plan, failures=failures)
 
     def _achieve(self, goals: list[tuple[str, ...]], hypothetical: Mapping[str, str],
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
@@ -196,7 +198,7 @@ class Execution(RobotBase):
                 break
         return f"I still hold {obj}"
 
-    def _run_net(self, net: Any, speaker: str | None, deadline: float) -> tuple[str, str | None]:
+    def _run_net(self, net: pnp.PetriNetPlan, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
         self._speaker = speaker
         executor = pnp.Executor(net, self._make_action, self._condition,

@@ -9,9 +9,12 @@ from typing import Any
 import qsr
 from kbengine.agent.base import RobotBase, fmt_fact
 from kbengine.agent.beliefs import CONTAINER_CLASSES
-from kbengine.agent.outcomes import CommandOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.kb.terms import Var
 from kbengine.language.lexicon import Lexicon
+from kbengine.semantic_map.events import Event
+from kbengine.semantic_map.model import SemanticMap
+from kbengine.semantic_map.phi_ism import MappingConfig, MappingResult
 
 __all__ = ["Perception"]
 
@@ -118,7 +121,7 @@ class Perception(RobotBase):
                     out[name] = qsr.Region(name, region, out[name].heading)
         return out
 
-    def _semantic_map(self) -> Any:
+    def _semantic_map(self) -> SemanticMap:
         """The semantic map SM = (R, M, P) over the robot's KB, made on first use (thesis 4.2)."""
         if self.smap is None:
             import tempfile
@@ -147,7 +150,7 @@ class Perception(RobotBase):
         s = self.world.sensors
         return max(0.5, 3.0 * float(s.position_error) + 0.3 * float(s.size_error))
 
-    def mapping_config(self) -> Any:
+    def mapping_config(self) -> MappingConfig:
         """phi_ISM's settings for this robot: discard what does not fit (a scenario has no
         one to ask mid-step), the robot's container classes (things are *in* them) and the
         association gate of its sensors."""
@@ -156,7 +159,7 @@ class Perception(RobotBase):
         return MappingConfig(recovery=Recovery.DISCARD, container_classes=CONTAINER_CLASSES,
                              association_radius=self.association_radius())
 
-    def _map_events(self, events: Sequence[Any], detections: Sequence[Any] = ()) -> list[Any]:
+    def _map_events(self, events: Sequence[Event], detections: Sequence[Any] = ()) -> list[MappingResult]:
         """phi_ISM (Alg. 4) over the events; the grounder's geometry follows the map. The
         i-th detection (when given) is where the i-th event came from (provenance)."""
         from kbengine.semantic_map.phi_ism import phi_ism
@@ -187,11 +190,11 @@ class Perception(RobotBase):
         detection = self.world.segment_at(spot)
         self.narrate(f"{speaker or 'someone'} points at ({spot[0]:.2f}, {spot[1]:.2f}) and says: {heard!r}")
         if detection is None:
-            return CommandOutcome("failed", "I see nothing where you point.", failures=["nothing segmented"])
+            return CommandOutcome(CommandStatus.FAILED, "I see nothing where you point.", failures=["nothing segmented"])
         event = speech_pointing_event(self._semantic_map(), heard, detection.polygon, spot=spot,
                                       time=self.world.time, heading=detection.heading)
         if event is None:
-            return CommandOutcome("not_understood", "I did not catch what it is.")
+            return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, "I did not catch what it is.")
         self.trace.write("event", self.world.time, label=event.label, source=event.source, entity=event.entity)
         (result,) = self._map_events([event], [detection])
         return self._mapping_outcome([result])
@@ -229,7 +232,7 @@ class Perception(RobotBase):
         self.narrate(f"Sandy looks around: {len(detections)} things in view, "
                      f"{len(events)} of classes it knows")
         if not events:
-            return CommandOutcome("done", "I see nothing new that I know.")
+            return CommandOutcome(CommandStatus.DONE, "I see nothing new that I know.")
         for e in events:
             self.trace.write("event", self.world.time, label=e.label, source=e.source, entity=e.entity)
         return self._mapping_outcome(self._map_events(events, sources))
@@ -291,7 +294,7 @@ class Perception(RobotBase):
         noisy = getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0
         return self._merge_views(shots, 2 if noisy and frames > 1 else 1)
 
-    def _mapping_outcome(self, results: Sequence[Any]) -> CommandOutcome:
+    def _mapping_outcome(self, results: Sequence[MappingResult]) -> CommandOutcome:
         learned, rejected, unmatched = [], [], []
         for r in results:
             status = r.status.value if hasattr(r.status, "value") else str(r.status)
@@ -309,10 +312,10 @@ class Perception(RobotBase):
                              + (f" (unknown: {', '.join(r.unknown_words)})" if r.unknown_words else ""))
         if learned:
             names = ", ".join(sorted({str(r.entity) for r in learned}))
-            return CommandOutcome("learned", f"I see. Now I know {names}.")
+            return CommandOutcome(CommandStatus.LEARNED, f"I see. Now I know {names}.")
         if rejected:
             why = "; ".join(getattr(v, "message", str(v)) for r in rejected for v in r.violations)
-            return CommandOutcome("rejected", f"That contradicts what I know: {why}")
+            return CommandOutcome(CommandStatus.REJECTED, f"That contradicts what I know: {why}")
         words = ", ".join(w for r in unmatched for w in r.unknown_words)
-        return CommandOutcome("not_understood", f"I do not know what that is{': ' + words if words else '.'}")
+        return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, f"I do not know what that is{': ' + words if words else '.'}")
 

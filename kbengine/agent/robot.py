@@ -31,7 +31,7 @@ from kbengine.agent.base import TICK, Pending, Trace
 from kbengine.agent.beliefs import Beliefs
 from kbengine.agent.execution import Execution
 from kbengine.agent.goals import Goals
-from kbengine.agent.outcomes import CommandOutcome, StepOutcome
+from kbengine.agent.outcomes import CommandOutcome, CommandStatus, StepOutcome
 from kbengine.agent.perception import Perception
 from kbengine.agent.planning_snapshot import build as build_snapshot
 from kbengine.agent.revision import Revision
@@ -94,16 +94,16 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self._signatures: dict[str, tuple[Any, ...]] = {}
         self._last_failure: str | None = None
         self._tracker_rng = np.random.default_rng([self.seed, 17])
-        self.smap: Any = None
+        self.smap = None
         self.event_log = event_log
-        self._log: Any = None
+        self._log = None
         self.pending: Pending | None = None
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
-        self.last_net: Any = None
-        self.last_snapshot: Any = None
+        self.last_net = None
+        self.last_snapshot = None
         self.last_goals: list[tuple[str, ...]] = []
-        self.last_grounding: Any = None
+        self.last_grounding = None
         self._speaker: str | None = None
         self._failure: str | None = None
         self._regions: dict[str, str] = {}
@@ -176,7 +176,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             out = self.change(step.value)
         elif step.kind == "wait":
             self.wait(float(step.value))
-            out = CommandOutcome("done", f"waited {float(step.value):g} s")
+            out = CommandOutcome(CommandStatus.DONE, f"waited {float(step.value):g} s")
         else:  # pragma: no cover - the scenario loader rejects other kinds
             raise KBError(f"unknown step kind {step.kind}")
         grounded = {role: self.alias.get(name, name) for role, name in out.grounded.items()}
@@ -210,7 +210,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             text = (f"(unseen) {change['person']} will {'pay' if change['attention'] else 'stop paying'} "
                     f"attention{f' in {after:g} s' if after else ''}")
         self.narrate(text)
-        return CommandOutcome("done", text)
+        return CommandOutcome(CommandStatus.DONE, text)
 
     def snapshot(self) -> planner.Snapshot:
         """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
