@@ -28,7 +28,7 @@ generatePredicate (6.1.2: "string matching between the labels and the classes")
 Data association
     an event refers to a known entity when it names it, when the source names it
     (``event.entity``), or when a known entity of a compatible class (one a kind of the
-    other) and no contradicting property (a colour) has its M_s centroid within the
+    other) and, for a recognition, no contradicting property (a colour) has its M_s centroid within the
     association radius (nearest wins; the robot sets the radius from its sensors' noise
     model); an entity
     recorded as lost (see below) of a compatible class is re-found by an observation of
@@ -63,7 +63,7 @@ import shapely
 
 from kbengine.errors import KBValueError
 from kbengine.kb.terms import Change, Var, is_name
-from kbengine.semantic_map.events import Event, EventLog, Perception
+from kbengine.semantic_map.events import SOURCE_RECOGNITION, Event, EventLog, Perception
 from kbengine.semantic_map.facts import Fact, fact_of
 from kbengine.semantic_map.labels import COLOUR_WORDS, LabelMatch, label_words, match_label
 from kbengine.semantic_map.model import EntityGeometry, SemanticMap, fact_text
@@ -184,16 +184,20 @@ def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match:
     if match.cls is None or geometry is None or geometry.is_empty:
         return None
     c = geometry.centroid
+    # a recogniser's colour tells things apart; a person's label is a statement about the
+    # thing pointed at (a contradiction is then an inconsistency to ask about)
+    recognised = event.source == SOURCE_RECOGNITION
     seen: dict[str, bool] = {}  # class -> compatible, asked once per class
     for name in sm.near((c.x, c.y), radius):
         rec = sm.entities[name]
         if rec.cls not in seen:
             seen[rec.cls] = _compatible(sm.kb, rec.cls, match.cls)
-        if seen[rec.cls] and _properties_agree(sm.kb, name, match):
+        if seen[rec.cls] and (not recognised or _properties_agree(sm.kb, name, match)):
             return name
     for name in sorted(sm.lost):
         cls = sm.kb.class_of(name)
-        if cls is not None and _compatible(sm.kb, cls, match.cls) and _properties_agree(sm.kb, name, match):
+        if cls is not None and _compatible(sm.kb, cls, match.cls) and (
+                not recognised or _properties_agree(sm.kb, name, match)):
             return name
     # an entity believed on/in the thing the observation lies on, whose M_s is unknown
     # (knowledge told, never seen): seeing one of its class there is seeing it

@@ -58,7 +58,7 @@ def test_the_reason_names_the_failing_step_and_fact() -> None:
 
 def test_ill_typed_and_unknown_arguments_are_invalid() -> None:
     task = planner.build_task(office(("on", "sd1", "platform_a")), [("holding", "sd1")])
-    wrong = validate_steps(task, [("goto", ("start", "sd1"))])
+    wrong = validate_steps(task, [("pick", ("sd1", "sd1"))])  # sd1 is no support
     assert wrong is not None and "sd1 has class slotted_screwdriver, expected type place" in wrong
     assert "unknown object 'mars'" in (validate_steps(task, [("goto", ("start", "mars"))]) or "")
     assert "is not an action" in (validate_steps(task, [("teleport", ("mars",))]) or "")

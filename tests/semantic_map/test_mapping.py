@@ -261,3 +261,13 @@ def test_a_session_with_perceptions_replays_to_the_same_map(kb, metric, tmp_path
     assert [r.status for r in replay(again, records)] == [MappingStatus.ADDED, MappingStatus.ADDED]
     assert again.same_as(sm)
     other_kb.close()
+
+
+def test_a_recognised_colour_tells_two_things_of_a_class_apart(kb, metric):
+    sm = platform_map(kb, metric)
+    kb.tell("color", "platform_a", "yellow")
+    same = process_event(sm, ev("yellow platform", box(1.5, 4.4, 2.7, 5.0), source="recognition"))
+    assert same.status is MappingStatus.UPDATED and same.entity == "platform_a"
+    other = process_event(sm, ev("red platform", box(1.5, 4.4, 2.7, 5.0), source="recognition"))
+    assert other.status is MappingStatus.ADDED and other.entity not in ("platform_a", "platform_b")
+    assert kb.holds("color", other.entity, "red") and kb.holds("color", "platform_a", "yellow")

@@ -11,6 +11,7 @@ from pathlib import Path
 #: Experiments by name, with a one-line description.
 EXPERIMENTS = {
     "grounding": "the grounding-rate thought experiment of thesis 6.3.1 (Fig. 6.6)",
+    "service-robot": "the integrated service-robot evaluation of thesis 6.3.2",
 }
 
 
@@ -23,6 +24,8 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     """Run the experiment ``args.name``, write its files, print its summary."""
     if args.name not in EXPERIMENTS:
         return _fail(f"unknown experiment {args.name!r} (one of {', '.join(EXPERIMENTS)})")
+    if args.name == "service-robot":
+        return _service_robot(args)
     from kbengine.experiments.grounding import (
         GroundingParameters,
         run_grounding_experiment,
@@ -66,6 +69,59 @@ def cmd_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def _service_robot(args: argparse.Namespace) -> int:
+    """``sandy experiment service-robot``: thesis 6.3.2 (kbengine.experiments.service_robot)."""
+    from kbengine.experiments.service_robot import (
+        ServiceRobotParameters,
+        run_service_robot_experiment,
+        write_outputs,
+    )
+
+    params = ServiceRobotParameters(
+        seed=args.seed, users=args.users, objects=args.objects,
+        position_error=args.position_error, detection_rate=args.detection_rate,
+        false_alarm_rate=args.false_alarm_rate, size_error=args.size_error, wer=args.wer,
+        fetches=args.fetches)
+    try:
+        params.validate()
+    except ValueError as exc:
+        return _fail(str(exc))
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        return _fail(f"--out {out} exists and is not a folder")
+    print(f"service-robot experiment, seed {params.seed}: {params.users} users, "
+          f"{params.objects} objects", file=sys.stderr)
+    result = run_service_robot_experiment(params)
+    try:
+        paths = write_outputs(result, out)
+    except OSError as exc:
+        return _fail(f"cannot write to {out}: {exc.strerror or exc}")
+    doc = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    thesis = doc["thesis"]
+    interp, approach = doc["interpretation"], doc["approach_error"]
+    print(f"tasks {doc['tasks']}: failure rate {doc['task_failure_rate']:.3f} "
+          f"(thesis {thesis['task_failure_rate']:.2f}); objects > 30 cm off "
+          f"{doc['objects_off_30cm']:.2f} (thesis about {thesis['objects_off_30cm']:.1f})")
+    print(f"measured sensors: detection {doc['detection_rate']:.3f}, false alarms "
+          f"{doc['false_alarm_rate']:.3f}, size error {doc['size_error']:.3f}, WER "
+          f"{doc['word_error_rate']:.3f}")
+    print(f"interpretation P {interp['precision']:.3f} R {interp['recall']:.3f} F1 "
+          f"{interp['f1']:.3f} (thesis 0.755 / 0.680 / 0.715); approach "
+          f"{approach['cm'] if approach['cm'] is None else round(approach['cm'], 1)} cm / "
+          f"{approach['deg'] if approach['deg'] is None else round(approach['deg'], 1)} deg "
+          f"(thesis 9 cm / 22 deg)")
+    for row in doc["sweep"]:
+        print(f"  position error {row['position_error']:.2f} m: failure rate "
+              f"{row['task_failure_rate']:.3f}, objects > 30 cm off {row['objects_off_30cm']:.2f}")
+    print(f"{doc['elapsed_s']:.1f} s")
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
 def register(sub) -> None:
     """Add ``experiment`` to the ``sandy`` parser."""
     p = sub.add_parser("experiment", help="reproduce an experiment of the thesis",
@@ -85,4 +141,15 @@ def register(sub) -> None:
     p.add_argument("--mode", choices=("oracle", "parser"), default="oracle",
                    help="oracle: perfect predicates; parser: generated sentences through "
                         "the real parser")
+    sr = p.add_argument_group("service-robot (thesis 6.3.2)")
+    sr.add_argument("--users", type=int, default=3, help="scripted users (default 3)")
+    sr.add_argument("--objects", type=int, default=8, help="objects in the home (default 8)")
+    sr.add_argument("--position-error", type=float, default=0.25,
+                    help="camera position noise, std per axis in metres (default 0.25)")
+    sr.add_argument("--detection-rate", type=float, default=0.8, help="default 0.8")
+    sr.add_argument("--false-alarm-rate", type=float, default=0.13, help="default 0.13")
+    sr.add_argument("--size-error", type=float, default=0.25, help="default 0.25")
+    sr.add_argument("--wer", type=float, default=0.26, help="word error rate (default 0.26)")
+    sr.add_argument("--fetches", type=int, default=1,
+                    help="fetch commands per user (default 1)")
     p.set_defaults(func=cmd_experiment)
