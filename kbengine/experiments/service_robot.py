@@ -352,15 +352,21 @@ def run_once(params: ServiceRobotParameters, *, seed: int,
     meter = _Meter(world)
     meter.install()
     rng = np.random.default_rng(seed + 7)
-    # 2. labelling (Alg. 2): users take turns; every second one is sloppy
+    # 2. labelling (Alg. 2): users take turns; every second one is sloppy. A user points
+    # at an object, or at a bare part of a piece of furniture, and repeats the label when
+    # the robot's reply does not name what they said (they hear the robot, nothing more)
     for k, thing in enumerate(things):
         user = users[k % len(users)]
         pointing = SLOPPY_POINTING if (users.index(user) % 2) else CAREFUL_POINTING
         world.sensors = dataclasses.replace(world.sensors, pointing_error=pointing)
-        robot.label(f"this is the {thing.words}", thing.name, speaker=user)
+        target = _bare_point(world, thing.name) if thing.furniture else thing.name
+        for _ in range(1 + REPEATS):
+            out = robot.label(f"this is the {thing.words}", target, speaker=user)
+            if out.status == "learned" and thing.cls in out.reply:
+                break
     world.sensors = dataclasses.replace(world.sensors, pointing_error=CAREFUL_POINTING)
-    # 3. recognition (Alg. 3) from the middle of each room
-    for pose in ((2.5, 3.5, 0.0), (7.5, 3.5, 180.0)):
+    # 3. recognition (Alg. 3): the robot looks around at two places in each room
+    for pose in ((2.5, 2.2, 0.0), (2.5, 4.8, 0.0), (7.5, 2.2, 180.0), (7.5, 4.8, 180.0)):
         world.set_robot_pose(pose)
         robot.observe()
     world.set_robot_pose((2.5, 3.5, 0.0))
@@ -381,8 +387,8 @@ def run_once(params: ServiceRobotParameters, *, seed: int,
     for task in tasks:
         outcome = robot.hear(task.text, speaker=task.user)
         task.predicted = _triples(robot, outcome, association(robot))
-        for _ in range(REPEATS):
-            if outcome.status not in ("asked", "not_understood"):
+        for _ in range(REPEATS):  # the user repeats what the robot did not take in
+            if outcome.status == "done" or (outcome.status != "asked" and outcome.plan):
                 break
             outcome = (robot.answer(task.text) if outcome.status == "asked"
                        else robot.hear(task.text, speaker=task.user))
@@ -442,6 +448,29 @@ def run_once(params: ServiceRobotParameters, *, seed: int,
         "_robot": robot,
         "_things": things,
     }
+
+
+def _bare_point(world: Any, name: str) -> list[float]:
+    """Where a user points to label a piece of furniture: the point of its top farthest
+    from the objects on it (evaluation side: the simulated user sees the real scene)."""
+    from shapely.geometry import Point
+
+    fp = world.footprint(name).buffer(-0.05)
+    items = [world.footprint(n) for n in world.contents(name)]
+    minx, miny, maxx, maxy = fp.bounds
+    best, best_d = None, -1.0
+    for i in range(11):
+        for j in range(11):
+            p = Point(minx + (maxx - minx) * i / 10, miny + (maxy - miny) * j / 10)
+            if not fp.covers(p):
+                continue
+            d = min((it.distance(p) for it in items), default=1.0)
+            if d > best_d + 1e-9:
+                best, best_d = p, d
+    if best is None:
+        c = world.position(name)
+        return [float(c[0]), float(c[1])]
+    return [float(best.x), float(best.y)]
 
 
 def world_table_centre(world: Any, name: str) -> tuple[float, float]:
