@@ -39,6 +39,7 @@ from kbengine.agent.scene import BelievedScene
 from kbengine.agent.understanding import Understanding
 from kbengine.errors import KBError
 from kbengine.kb.engine import KnowledgeBase
+from kbengine.language.grounding.view import GeometryMap
 from kbengine.language.lexicon import Lexicon
 from kbengine.scenario.format import Scenario, Step
 from kbengine.scenario.knowledge import load_knowledge
@@ -85,7 +86,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         if qsr_on not in ("ms", "ps"):
             raise KBError(f"qsr_on must be 'ms' or 'ps', got {qsr_on!r}")
         self.qsr_on = qsr_on
-        self.geometry: dict[str, qsr.Region] = {}
+        self.geometry: dict[str, qsr.Region] = GeometryMap()  # versioned: see its doc
         self.beliefs = Beliefs(self.kb, self.geometry)
         self.scene = BelievedScene(self)
         self.provenance: dict[str, list[int]] = {}
