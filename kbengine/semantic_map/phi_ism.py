@@ -27,7 +27,8 @@ generatePredicate (6.1.2: "string matching between the labels and the classes")
 
 Data association
     an event refers to a known entity when it names it, when the source names it
-    (``event.entity``), or when a known entity of a compatible class (one a kind of the
+    (``event.entity``), when its footprint mostly coincides with the entity's (the same
+    segment: intersection over union at least 0.5), or when a known entity of a compatible class (one a kind of the
     other) and, for a recognition, no contradicting property (a colour) has its M_s centroid within the
     association radius (nearest wins; the robot sets the radius from its sensors' noise
     model); an entity
@@ -187,6 +188,15 @@ def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match:
     # a recogniser's colour tells things apart; a person's label is a statement about the
     # thing pointed at (a contradiction is then an inconsistency to ask about)
     recognised = event.source == SOURCE_RECOGNITION
+    # the same segment: a footprint that mostly coincides with a known one is that thing,
+    # whatever the label says (a wrong label is then an inconsistency, not a new thing)
+    area = geometry.area
+    for name in sm.near((c.x, c.y), radius):
+        other = sm.entities[name].geometry
+        if area > 0 and other.area > 0:
+            union = geometry.union(other).area
+            if union > 0 and geometry.intersection(other).area / union >= 0.5:
+                return name
     seen: dict[str, bool] = {}  # class -> compatible, asked once per class
     for name in sm.near((c.x, c.y), radius):
         rec = sm.entities[name]

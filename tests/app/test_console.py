@@ -189,7 +189,7 @@ def test_a_handover_to_a_person_who_becomes_attentive_succeeds(tmp_path: Path) -
     s = Session(tmp_path)  # the default world: Daniele looks up after 75 s, as the scenario says
     assert "daniele will pay attention in 75 s" in s.said
     s.say("bring the slotted screwdriver on the platform", r"done: Done\.")
-    s.say(":ask held_by(sd1, daniele)", r"1 answer\(s\)")
+    s.say(":ask held_by(S, daniele), instance_of(S, slotted_screwdriver)", r"1 answer\(s\)")
     s.quit()
 
 
@@ -206,7 +206,7 @@ def test_the_worlds_changes_in_the_console(tmp_path: Path) -> None:
     s.say(":change move=nothing to=platform_a", "'?nothing'? is not in the world")
     s.say(":change colour=red", "usage: :change")
     s.say("bring the slotted screwdriver on the platform", r"done: Done\.")  # found where it is now
-    s.say(":ask held_by(sd1, daniele)", r"1 answer\(s\)")
+    s.say(":ask held_by(S, daniele), instance_of(S, slotted_screwdriver)", r"1 answer\(s\)")
     s.quit()
 
 

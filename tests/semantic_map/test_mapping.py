@@ -268,6 +268,15 @@ def test_a_recognised_colour_tells_two_things_of_a_class_apart(kb, metric):
     kb.tell("color", "platform_a", "yellow")
     same = process_event(sm, ev("yellow platform", box(1.5, 4.4, 2.7, 5.0), source="recognition"))
     assert same.status is MappingStatus.UPDATED and same.entity == "platform_a"
-    other = process_event(sm, ev("red platform", box(1.5, 4.4, 2.7, 5.0), source="recognition"))
+    # 45 cm along: within the association radius, but not the same segment (IoU < 0.5)
+    other = process_event(sm, ev("red platform", box(1.95, 4.4, 3.15, 5.0), source="recognition"))
     assert other.status is MappingStatus.ADDED and other.entity not in ("platform_a", "platform_b")
     assert kb.holds("color", other.entity, "red") and kb.holds("color", "platform_a", "yellow")
+
+
+def test_the_same_segment_with_another_label_is_the_same_thing(kb, metric):
+    sm = platform_map(kb, metric)
+    kb.tell("is_a", "radio", "object")
+    r = process_event(sm, ev("radio", box(1.42, 4.41, 2.6, 5.0)), DISCARD)
+    assert r.entity == "platform_a"  # associated by the segment, not by the label's class
+    assert "radio" not in kb.instances() and not kb.instances("radio")
