@@ -110,6 +110,7 @@ class Execution(RobotBase):
         failures: list[str] = []
         self._failed_steps = set()
         self._signatures = {}
+        runs: set[tuple[Any, ...]] = set()
         for attempt in range(MAX_PLANS):
             goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
             if all(self._goal_believed(g) for g in goals):
@@ -143,13 +144,15 @@ class Execution(RobotBase):
                              planner=result.planner)
             net = pnp.compile_plan(plan_strings, pnp.default_rules())
             self.last_net = net
+            runs.add((tuple(plan_strings), tuple(self._belief_signature(c) for c in plan_strings)))
             outcome, failure = self._run_net(net, speaker, deadline)
             if outcome == "goal":
                 current = [tuple(self.alias.get(a, a) for a in g) for g in goals]
                 missing = [g for g in current if not self._goal_believed(g)]
                 if not missing:
                     return "done", first, failures
-                if plan_strings in self.plans[:-1]:  # the same plan again would end the same way
+                run = (tuple(plan_strings), tuple(self._belief_signature(c) for c in plan_strings))
+                if run in runs:  # the same plan on the same beliefs would end the same way
                     failures.append("the plan ran to its end but "
                                     + ", ".join(self._describe_goal(g) for g in missing) + " does not hold")
                     return "failed", first, failures

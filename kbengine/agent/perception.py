@@ -257,11 +257,12 @@ class Perception(RobotBase):
         return [max(c, key=lambda d: (d.confidence, -d.id)) for c in clusters
                 if len(c) >= min_views]
 
-    def look_around(self, views: int = 8, seconds_per_view: float = 0.75) -> list[Any]:
+    def look_around(self, views: int = 16, seconds_per_view: float = 0.4) -> list[Any]:
         """Turn in place through ``views`` headings, taking a camera view at each.
 
         Detections of the same thing from several views are merged by class and position
-        (the robot does not know which entity a detection is).
+        (the robot does not know which entity a detection is); the views overlap (22.5
+        degrees apart with a 70-degree camera), so a thing is in view about three times.
         """
         x, y, h0 = self.world.robot.pose
         frames = []
@@ -275,7 +276,7 @@ class Perception(RobotBase):
         noisy = getattr(self.world.sensors, "false_alarm_rate", 0.0) > 0.0
         return self._merge_views(frames, 2 if noisy else 1)
 
-    def look_at(self, name: str, frames: int = 3, seconds_per_frame: float = 0.3) -> list[Any]:
+    def look_at(self, name: str, frames: int = 5, seconds_per_frame: float = 0.3) -> list[Any]:
         """Face where ``name`` is believed to be and take a few camera frames; the merged
         detections (kept when two frames agree, with a noisy detector)."""
         import math

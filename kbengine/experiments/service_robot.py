@@ -79,7 +79,7 @@ SLOPPY_POINTING = 0.10
 #: The position errors of the sweep for the failure-rate plot (the run's own is added).
 SWEEP = (0.0, 0.5, 1.0)
 #: How often a user repeats a command the robot did not understand or asked about.
-REPEATS = 2
+REPEATS = 5
 
 _FURNITURE = ("table", "shelf", "counter", "cabinet", "desk", "sofa")
 _ITEMS = ("mug", "book", "bottle", "phone", "box", "plant")
