@@ -42,7 +42,7 @@ from kbengine.kb.engine import KnowledgeBase
 from kbengine.language.grounding.view import GeometryMap
 from kbengine.language.lexicon import Lexicon
 from kbengine.scenario.format import Scenario, Step
-from kbengine.scenario.knowledge import load_knowledge
+from kbengine.scenario.knowledge import load_world_knowledge
 
 __all__ = ["CommandOutcome", "Robot", "StepOutcome"]
 
@@ -102,6 +102,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self.alias: dict[str, str] = {}
         self.plans: list[list[str]] = []
         self.last_net = None
+        self.nets: list[pnp.PetriNetPlan] = []
         self.last_snapshot = None
         self.last_goals: list[tuple[str, ...]] = []
         self.last_grounding = None
@@ -117,15 +118,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
 
     def _load_knowledge(self, skip: bool = False) -> None:
         if not skip:  # a KB resumed from its journal already holds this knowledge
-            world = self.scenario.world
-            entities = [dict(e) for e in world.get("entities", [])]
-            walls = [{"name": w["name"], "class": "wall"} for w in world.get("walls", []) if "name" in w]
-            knowledge = dict(self.scenario.knowledge)
-            known = knowledge.get("known", [])
-            if isinstance(known, list):  # named walls are structure: always known
-                knowledge["known"] = list(known) + [w["name"] for w in walls if w["name"] not in known]
-            load_knowledge(self.kb, knowledge, entities=entities + walls,
-                           people=[dict(p) for p in world.get("people", [])])
+            load_world_knowledge(self.kb, self.scenario.world, self.scenario.knowledge)
         for name in self.kb.instances():
             region = self._told_region(name)
             if region is not None:
@@ -217,11 +210,17 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
         return build_snapshot(self.beliefs, near=self.believed_near)
 
+    def believed_positions(self) -> dict[str, tuple[float, float]]:
+        """Where the robot believes each thing of its map is (its geometry's centre); its
+        own pose it knows (the world's odometry), so its stale map entry is left out."""
+        return {name: region.centre for name, region in self.geometry.items() if name != "robot"}
+
     def write_artifacts(self, out: Path) -> list[Path]:
-        """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG)."""
+        """world.png, the PDDL files, the last Petri Net Plan (PNML, DOT, PNG) and, when
+        the run planned more than once, every plan as ``plan-K.png``."""
         out.mkdir(parents=True, exist_ok=True)
         written = []
-        sim2d.render_png(self.world, out / "world.png")
+        sim2d.render_png(self.world, out / "world.png", beliefs=self.believed_positions())
         written.append(out / "world.png")
         if self.last_snapshot is not None:
             written += list(planner.write_pddl(self.last_snapshot, self.last_goals, out))
@@ -232,7 +231,10 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             try:
                 pnp.render_png(self.last_net, out / "plan.png")
                 written.append(out / "plan.png")
-            except Exception as exc:  # graphviz missing: the DOT file is still there
+                if len(self.nets) > 1:  # the replans too: plan-1.png is the first plan
+                    for k, net in enumerate(self.nets, start=1):
+                        written.append(pnp.render_png(net, out / f"plan-{k}.png"))
+            except pnp.PNPRenderError as exc:  # graphviz missing: the DOT file is still there
                 self.narrate(f"(could not render plan.png: {exc})")
         return written
 

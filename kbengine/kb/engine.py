@@ -38,10 +38,12 @@ Several :class:`KnowledgeBase` objects may exist at once: each has its own Prolo
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import ctypes
 import itertools
 import operator
+import sys
 import threading
 import weakref
 from collections.abc import Iterator, Mapping, Sequence
@@ -54,6 +56,7 @@ from typing import Any
 from kbengine.errors import (
     KBConsistencyError,
     KBError,
+    KBJournalError,
     KBQueryError,
     KBSyntaxError,
     KBValueError,
@@ -209,6 +212,18 @@ class _Engine:
                 raise KBError(f"cannot load {_prolog_file()}: {self._take_exception()}")
         self._py = self.n.predicate(b"py", 2, b"sandy")
         self._py_names = self.n.predicate(b"py_names", 2, b"sandy")
+        # atexit runs last-registered first: this runs before pyswip's PL_cleanup
+        atexit.register(self.shutdown)
+
+    def shutdown(self) -> None:
+        """Stop Prolog's own threads (semweb's RDF garbage collector) before the process
+        halts Prolog: halting while that thread runs crashes the process at exit."""
+        with self.lock:
+            try:
+                self._attach()
+                self._request("shutdown")
+            except KBError as exc:
+                print(f"sandy: warning: Prolog shutdown: {exc}", file=sys.stderr)
 
     @classmethod
     def get(cls) -> _Engine:
@@ -555,7 +570,11 @@ class KnowledgeBase(_Mutations):
             from kbengine.kb.journal import Journal
 
             journal = Journal(Path(journal_dir), fsync=fsync)
-            self._replay(journal.records())
+            try:
+                self._replay(journal.records(), journal.path)
+            except KBError:
+                journal.close()
+                raise
             self._journal = journal
 
     # -- lifecycle -----------------------------------------------------------------------
@@ -602,15 +621,39 @@ class KnowledgeBase(_Mutations):
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
-    def _replay(self, records: Iterator[list[Change]]) -> None:
+    def _replay(self, records: Iterator[list[Change]], path: Path) -> None:
+        """Apply the journal's records (in batches, for speed); a record the KB refuses is
+        named with its file, and the replayed KB must be consistent."""
         batch: list[Change] = []
+        first = 1  # the number of the batch's first record
+        pending: list[list[Change]] = []
         for changes in records:
             batch.extend(changes)
+            pending.append(changes)
             if len(batch) >= 5000:
-                self._apply_unlogged(batch)
-                batch = []
+                self._replay_batch(batch, pending, first, path)
+                first += len(pending)
+                batch, pending = [], []
         if batch:
+            self._replay_batch(batch, pending, first, path)
+        violations = self.violations()
+        if violations:
+            raise KBJournalError(f"{path}: replaying the journal gives an inconsistent KB: "
+                                 + "; ".join(v.message for v in violations[:5])
+                                 + "; the journal is left as it is")
+
+    def _replay_batch(self, batch: list[Change], records: list[list[Change]], first: int,
+                      path: Path) -> None:
+        try:
             self._apply_unlogged(batch)
+        except KBError:
+            for k, changes in enumerate(records):  # find the record the KB refuses
+                try:
+                    self._apply_unlogged(changes)
+                except KBError as exc:
+                    raise KBJournalError(f"{path}: record {first + k} cannot be replayed: "
+                                         f"{exc}; the journal is left as it is") from None
+            raise
 
     def _apply_unlogged(self, changes: Sequence[Change]) -> None:
         result = self._engine.apply(self._module, changes, False)

@@ -12,7 +12,7 @@ same attacks for both, per checkpoint the average reward (Eq. 7.7), the intercep
 the goals conceded summed over the games.
 
 Both are seeded, take a ``progress(done, total, label)`` callback, return the summary dict
-(spec/cli.md) and write ``NAME.csv``, ``NAME.png`` (plus the extra figures) and
+(docs/cli.md) and write ``NAME.csv``, ``NAME.png`` (plus the extra figures) and
 ``summary.json`` with :func:`write_outputs`.
 """
 

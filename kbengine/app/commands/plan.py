@@ -10,13 +10,16 @@ from pathlib import Path
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from kbengine.agent.robot import Robot
+    from kbengine.app.commands import fail
+    from kbengine.language.limits import utterance_problem
     from kbengine.scenario.format import load_scenario
 
+    if utterance_problem(args.utterance):
+        return fail(args, "sandy plan", f"UTTERANCE: {utterance_problem(args.utterance)}")
     scenario = load_scenario(args.scenario)  # ScenarioError -> exit 2 in kbengine.app.cli
     speaker = args.by or scenario.first_person
     if args.by and args.by not in scenario.entity_names():
-        print(f"sandy plan: --by {args.by!r} is not a person of the scenario", file=sys.stderr)
-        return 2
+        return fail(args, "sandy plan", f"--by {args.by!r} is not a person of the scenario")
     robot = Robot(scenario, affordances=False)
     out = robot.plan_only(args.utterance, speaker=speaker)
     grounding = out["grounding"]
@@ -52,6 +55,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
         if args.dot:
             pnp.write_dot(net, Path(args.dot))
             print(f"wrote {args.dot}", file=sys.stderr)
+    holds = plan is not None and not doc["plan"] and doc.get("plan_status") == "solved"
+    if holds:
+        doc["message"] = "the goal already holds: nothing to do"
+    elif not doc["plan"]:
+        doc["message"] = (doc.get("refusal") or doc.get("reason") or grounding.message
+                          or grounding.question or _WHY.get(status, f"no plan ({status})"))
     if args.json:
         print(json.dumps(doc, indent=2))
     else:
@@ -60,11 +69,18 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print(f"question: {doc['question']}")
         for i, action in enumerate(doc["plan"], 1):
             print(f"{i:3d}. {action}")
-        if plan is not None and not doc["plan"]:
-            print(f"no plan: {doc.get('plan_status')} {doc.get('reason') or ''}")
-        if doc.get("refusal"):
-            print(f"refused: {doc['refusal']}")
-    return 0 if doc["plan"] else 1
+        if not doc["plan"]:
+            print(f"no plan: {doc['message']}" if not holds else doc["message"])
+    return 0 if doc["plan"] or holds else 1
+
+
+_WHY = {
+    "not_understood": "the utterance was not understood as a command",
+    "unsupported": "the command asks for something no action of the robot does",
+    "unknown": "the command names something the robot does not know",
+    "inconsistent": "the command contradicts what the robot knows",
+    "ambiguous": "the command could mean more than one thing",
+}
 
 
 def register(sub) -> None:
