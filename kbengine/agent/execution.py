@@ -82,6 +82,12 @@ class Execution(RobotBase):
         self._followed = set()
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
+            names = {getattr(f, "frame", None) or getattr(f, "name", None) for f in frames}
+            if "Placing" in names and not any(r.endswith("Goal") for r in roles):
+                # "put the sofa" (a misheard "go in front of the sofa"): where to, is missing
+                reply = "I did not understand where to put it."
+                self.narrate(f"Sandy: {reply}")
+                return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, reply, grounded=roles)
             reply = "I understood, but I do not know how to do that."
             return CommandOutcome(CommandStatus.FAILED, reply, grounded=roles, failures=["no goal for this command"])
         first_plan: list[str] = []
