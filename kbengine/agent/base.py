@@ -23,7 +23,7 @@ from kbengine.scenario.format import Scenario
 from kbengine.semantic_map.events import EventLog
 from kbengine.semantic_map.model import SemanticMap
 
-__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact", "world_holds"]
+__all__ = ["TICK", "Pending", "RobotBase", "Trace", "fmt_fact"]
 
 #: Seconds of simulated time per control tick.
 TICK = 0.1
@@ -66,6 +66,14 @@ class RobotBase:
     affordances: Any
     geometry: dict[str, qsr.Region]
     beliefs: Beliefs
+    scene: Any
+    provenance: dict[str, list[int]]
+    belief_epoch: int
+    qsr_on: str
+    _tracker_rng: np.random.Generator
+    _failed_steps: set[tuple[str, Any]]
+    _signatures: dict[str, tuple[Any, ...]]
+    _last_failure: str | None
     lexicon: Lexicon
     smap: SemanticMap | None
     event_log: Path | None
@@ -81,18 +89,10 @@ class RobotBase:
     _speaker: str | None
     _failure: str | None
     _regions: dict[str, str]
+    _between: dict[str, str]
     _followed: set[str]
 
 
 def fmt_fact(fact: Iterable[Any]) -> str:
     pred, *args = tuple(fact)
     return f"{pred}({', '.join(str(a) for a in args)})"
-
-
-def world_holds(world: sim2d.World, fact: tuple[str, ...]) -> bool:
-    """Whether the world fact ``(predicate, *args)`` holds (written by :func:`planner.format_fact`).
-
-    Only execution monitoring and the runner ask the world (what a real robot's own sensors,
-    odometry and gripper would tell it); beliefs come from the KB.
-    """
-    return world.holds(planner.format_fact(fact))

@@ -9,7 +9,7 @@ from typing import Any
 import planner
 import planner.pnp as pnp
 from kbengine.agent.actions import KBAction
-from kbengine.agent.base import TICK, RobotBase, fmt_fact, world_holds
+from kbengine.agent.base import TICK, RobotBase, fmt_fact
 from kbengine.agent.goals import drop_implied
 from kbengine.agent.outcomes import CommandOutcome, CommandStatus
 from kbengine.errors import KBError
@@ -18,7 +18,30 @@ from kbengine.language.grounding.result import GroundingResult
 from kbengine.language.parser import Frame
 from sim2d import SimError
 
-__all__ = ["Execution"]
+__all__ = ["Execution", "between_grounds"]
+
+
+def between_grounds(frames: Sequence[Any], regions: Mapping[str, str],
+                    resolve: Any = None) -> dict[str, str]:
+    """"go between platform A and platform B": the second ground of each ``between``
+    region, from the parsed referring expressions: a name, or what ``resolve(expr)``
+    makes of it (the only known instance of its class), else nothing."""
+    out: dict[str, str] = {}
+    grounded = [g for g, r in regions.items() if r == "between"]
+    for frame in frames:
+        for expr in dict(getattr(frame, "elements", {}) or {}).values():
+            for rel in getattr(expr, "relations", []) or []:
+                grounds = list(getattr(rel, "grounds", []))
+                if rel.relation != "between" or len(grounds) != 2:
+                    continue
+                names = [getattr(g, "name", None) or (resolve(g) if resolve else None)
+                         for g in grounds]
+                for first in grounded:
+                    if names[0] == first and names[1]:
+                        out[first] = str(names[1])
+                    elif names[1] == first and names[0]:
+                        out[first] = str(names[0])
+    return out
 
 #: The most plans tried for one command before giving up (the first plan plus replans).
 MAX_PLANS = 8
@@ -51,9 +74,20 @@ class Execution(RobotBase):
         self._introduce_hypotheticals(hypothetical)
         # "move to the left of the table": the goal is a region around a ground entity
         self._regions = {ground: relation for relation, ground in (getattr(result, "regions", {}) or {}).values()}
+        self._between = between_grounds(frames, self._regions, self._unique_instance)
+        for ground in [g for g, r in self._regions.items() if r == "between" and g not in self._between]:
+            reply = f"I cannot tell what {ground} is to be between: name both things"
+            self.narrate(f"Sandy: {reply}")
+            return CommandOutcome(CommandStatus.REJECTED, reply, grounded=roles)
         self._followed = set()
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
+            names = {getattr(f, "frame", None) or getattr(f, "name", None) for f in frames}
+            if "Placing" in names and not any(r.endswith("Goal") for r in roles):
+                # "put the sofa" (a misheard "go in front of the sofa"): where to, is missing
+                reply = "I did not understand where to put it."
+                self.narrate(f"Sandy: {reply}")
+                return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, reply, grounded=roles)
             reply = "I understood, but I do not know how to do that."
             return CommandOutcome(CommandStatus.FAILED, reply, grounded=roles, failures=["no goal for this command"])
         first_plan: list[str] = []
@@ -63,6 +97,10 @@ class Execution(RobotBase):
             status, plan_strings, fails = self._achieve(goals, hypothetical, speaker, deadline)
             first_plan = first_plan or plan_strings
             failures += fails
+            if status == "refused":
+                grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
+                return CommandOutcome(CommandStatus.REJECTED, fails[-1], grounded=grounded, plan=first_plan,
+                                      failures=failures)
             if status != "done":
                 grounded = {r: self.alias.get(n, n) for r, n in roles.items()}
                 reply = "I could not do it: " + (fails[-1] if fails else "no plan")
@@ -77,13 +115,21 @@ class Execution(RobotBase):
                  speaker: str | None, deadline: float) -> tuple[str, list[str], list[str]]:
         first: list[str] = []
         failures: list[str] = []
+        self._failed_steps = set()
+        self._signatures = {}
+        runs: set[tuple[Any, ...]] = set()
         for attempt in range(MAX_PLANS):
             goals = [tuple(self.alias.get(a, a) for a in g) for g in goals]
             if all(self._goal_believed(g) for g in goals):
                 return "done", first, failures
             snapshot = self.snapshot()
             self.last_snapshot, self.last_goals = snapshot, list(goals)
-            result = planner.solve(snapshot, goals, timeout=20.0)
+            try:
+                result = planner.solve(snapshot, goals, timeout=20.0)
+            except planner.PlanningValueError as exc:  # a goal the domain cannot express
+                failures.append(f"I cannot do that: {exc}")
+                self.narrate(f"Sandy refuses: {failures[-1]}")
+                return "refused", first, failures
             status = result.status.name.lower() if hasattr(result.status, "name") else str(result.status)
             if status != "solved":
                 failures.append(f"no plan for {', '.join(fmt_fact(g) for g in goals)}: "
@@ -91,6 +137,12 @@ class Execution(RobotBase):
                 self.narrate(f"Sandy finds no plan: {failures[-1]}")
                 return "failed", first, failures
             plan_strings = [planner.format_action(a) for a in result.actions]
+            repeat = self._repeats_failure(plan_strings)
+            if repeat is not None:
+                failures.append(f"{repeat} failed and nothing I observed since changes it "
+                                f"({self._last_failure or 'it failed'}); {self._stop_holding()}")
+                self.narrate(f"Sandy stops: {failures[-1]}")
+                return "failed", first or plan_strings, failures
             self.plans.append(plan_strings)
             first = first or plan_strings
             self.narrate(f"Sandy plans ({result.planner}, {result.time_s * 1000:.0f} ms): "
@@ -99,6 +151,7 @@ class Execution(RobotBase):
                              planner=result.planner)
             net = pnp.compile_plan(plan_strings, pnp.default_rules())
             self.last_net = net
+            runs.add((tuple(plan_strings), tuple(self._belief_signature(c) for c in plan_strings)))
             self.nets.append(net)  # every plan of the run is drawn, the replans too
             outcome, failure = self._run_net(net, speaker, deadline)
             if outcome == "goal":
@@ -106,7 +159,8 @@ class Execution(RobotBase):
                 missing = [g for g in current if not self._goal_believed(g)]
                 if not missing:
                     return "done", first, failures
-                if plan_strings in self.plans[:-1]:  # the same plan again would end the same way
+                run = (tuple(plan_strings), tuple(self._belief_signature(c) for c in plan_strings))
+                if run in runs:  # the same plan on the same beliefs would end the same way
                     failures.append("the plan ran to its end but "
                                     + ", ".join(self._describe_goal(g) for g in missing) + " does not hold")
                     return "failed", first, failures
@@ -116,6 +170,44 @@ class Execution(RobotBase):
                 return "failed", first, failures
             self.narrate(f"Sandy replans from what it knows now ({failure})")
         return "failed", first, failures + ["too many replans"]
+
+    def _unique_instance(self, expr: Any) -> str | None:
+        """The only known instance of a referring expression's head class, or None."""
+        head = getattr(expr, "head", None)
+        if not head:
+            return None
+        names = [n for n in self.kb.instances(head) if n != "robot"]
+        return names[0] if len(names) == 1 else None
+
+    def _repeats_failure(self, plan: Sequence[str]) -> str | None:
+        """The first step of ``plan`` that already failed on the same beliefs, or None."""
+        for call in plan:
+            if (call, self._belief_signature(call)) in getattr(self, "_failed_steps", set()):
+                return call
+        return None
+
+    def _stop_holding(self) -> str:
+        """Stopping with something in the hand: put it down where the robot stands when it
+        is at a support it believes in, else say that it still holds it."""
+        held = [str(r["O"]) for r in self.kb.ask("held_by", Var("O"), "robot")]
+        if self.world.robot.holding is None or not held:
+            return "my hand is empty"
+        obj = held[0]
+        for name in sorted(self.geometry):
+            if name == obj or name in self.tracked_people() or name == "robot":
+                continue
+            if self.beliefs.root_of(name) == "place" and not self.believed_at(name) \
+                    and self.believed_near(name, 0.6) and "support" in self.beliefs.capabilities(name):
+                action = KBAction(self, "place", (obj, name))
+                action.start()
+                status = action.step(TICK)
+                while getattr(status, "name", "") == "RUNNING":
+                    self.world.step(TICK)
+                    status = action.step(TICK)
+                if getattr(status, "name", "") == "SUCCEEDED":
+                    return f"I put {obj} down on {name}"
+                break
+        return f"I still hold {obj}"
 
     def _run_net(self, net: pnp.PetriNetPlan, speaker: str | None, deadline: float) -> tuple[str, str | None]:
         self._failure: str | None = None
@@ -155,9 +247,9 @@ class Execution(RobotBase):
         kb = self.kb
         ok = True
         if name == "pick":
-            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or not self.world.has(args[0])
+            ok = kb.holds("on", *args) or kb.holds("maybe_on", *args) or args[0] not in self.geometry
         elif name == "take_out":
-            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or not self.world.has(args[0])
+            ok = kb.holds("in", *args) or kb.holds("maybe_in", *args) or args[0] not in self.geometry
         elif name in ("place", "put_in", "handover"):
             ok = kb.holds("held_by", args[0], "robot")
         elif name == "receive":
@@ -168,15 +260,22 @@ class Execution(RobotBase):
         return ok
 
     def _effect(self, call: str) -> bool:
-        """Monitoring: after ``call`` ended, do its effects show (gripper, position)?"""
+        """Monitoring: after ``call`` ended, do its effects show? The robot checks what it
+        can perceive: where it stands against where it believes the target is, then looks
+        at the target (:meth:`_verify`: not there, the map is revised and the net stops);
+        its gripper, full or empty (proprioception)."""
         name, args = self._call(call)
-        world = self.world
         if name == "goto":
-            ok = world_holds(world, ("near", "robot", args[0])) if world.has(args[0]) else True
+            target = args[0]
+            ok = self.believed_near(target) if target in self.geometry else True
+            if ok and not self._verify(target):
+                self._failure = f"{call}: {target} is not where it was believed to be"
+                self._failed_steps.add((call, self._started_on(call)))
+                return False
         elif name in ("pick", "take_out", "receive"):
-            ok = world_holds(world, ("holding", "robot", args[0]))
+            ok = self.world.robot.holding is not None
         elif name in ("place", "put_in", "handover"):
-            ok = not world_holds(world, ("holding", "robot", args[0]))
+            ok = self.world.robot.holding is None
         else:
             ok = True
         if not ok:
@@ -197,11 +296,13 @@ class Execution(RobotBase):
         detail = ""
         if self.affordances is not None and name in ("goto", "handover", "receive", "follow"):
             try:
-                pose = self.affordances.best_pose(self.world, name, args)
+                pose = self.affordances.best_pose(self.world, name, args, self.scene)
             except (SimError, ValueError):  # an affordance that cannot be evaluated: the default pose
                 pose = None
             if pose is not None:
                 detail = f" -- the afforded pose is ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.0f}°)"
+        self._signatures[f"{name}({', '.join(args)})"] = self._belief_signature(
+            f"{name}({', '.join(args)})")
         self.narrate(f"Sandy starts {name}({', '.join(args)}){detail}")
         self.trace.write("action", self.world.time, event="start", action=name, args=list(args))
 
@@ -209,10 +310,11 @@ class Execution(RobotBase):
         """Narrate what a running action waits for (once per action)."""
         if name in ("handover", "receive") and len(args) == 2:
             person = args[1]
-            if person in self.world.people and not self.world.people[person].attention \
-                    and world_holds(self.world, ("near", "robot", person)) and "attention" not in notes:
+            tracked = self.tracked_people().get(person)
+            if tracked is not None and not tracked.attention \
+                    and self.believed_near(person) and "attention" not in notes:
                 notes.add("attention")
-                front = "in front of" if self.world.in_front_of("robot", person) else "beside"
+                front = "in front of" if self.believed_in_front(person) else "beside"
                 self.narrate(f"Sandy stands {front} {person} and waits until {person} pays attention")
 
     def on_action_success(self, name: str, args: tuple[str, ...], action: Any) -> None:
@@ -235,14 +337,25 @@ class Execution(RobotBase):
                        for row in kb.ask(pred, obj, Var("S"))]
             changes.append(("tell", relation, (obj, other if holder is None else holder)))
             self._commit(changes, f"record the effect of {name}({', '.join(args)})")
+        self.belief_epoch += 1
         self.narrate(f"Sandy finished {name}({', '.join(args)})")
 
     def on_action_failure(self, name: str, args: tuple[str, ...], reason: str, *,
                           kind: str | None = None) -> None:
-        """A failed action teaches the robot something: absent objects are recorded."""
-        self._failure = f"{name}({', '.join(args)}) failed: {reason}"
+        """A failed action teaches the robot something (failures teach): absent objects are
+        recorded; a belief about the gripper that the gripper contradicts is revised from
+        what the robot now feels (its hand empty, or still holding what a person did not
+        take); the failing step is remembered with the beliefs it relied on, so that a
+        replan repeating it unchanged is not tried."""
+        call = f"{name}({', '.join(args)})"
+        self._failure = f"{call} failed: {reason}"
+        self._last_failure = reason
         self.narrate(f"Sandy: {self._failure}")
         self.trace.write("action", self.world.time, event="fail", action=name, args=list(args), reason=reason)
+        signature = self._started_on(call)
+        self._revise_gripper(args[0] if args else None)
+        self._failed_steps.add((call, signature))
+        self.belief_epoch += 1
         if name in ("search", "pick", "take_out") and kind in self.ABSENCE_FAILURES:
             obj, place = args
             relation = "not_in" if (name == "take_out" or self.beliefs.is_container(place)) else "not_on"
@@ -253,3 +366,41 @@ class Execution(RobotBase):
                 tx.tell(relation, obj, place)
             self.narrate(f"Sandy revises its beliefs: {relation}({obj}, {place})")
 
+    def _revise_gripper(self, obj: str | None) -> None:
+        """The gripper is felt: a belief that the robot holds something it does not (or
+        holds nothing while it does) is corrected before replanning."""
+        held = [str(r["O"]) for r in self.kb.ask("held_by", Var("O"), "robot")]
+        full = self.world.robot.holding is not None
+        if held and not full:
+            with self.kb.transaction() as tx:
+                for o in held:
+                    tx.retract("held_by", o, "robot")
+            self.narrate("Sandy feels its hand empty: it no longer believes it holds "
+                         + ", ".join(held))
+        elif full and not held and obj is not None and obj in self.geometry:
+            with self.kb.transaction() as tx:
+                for pred in ("on", "in", "held_by"):
+                    for row in self.kb.ask(pred, obj, Var("S")):
+                        tx.retract(pred, obj, row["S"])
+                tx.tell("held_by", obj, "robot")
+            self.narrate(f"Sandy feels {obj} still in its hand")
+
+    def _started_on(self, call: str) -> tuple[Any, ...]:
+        """The beliefs a step relied on when it started (now, if it never started); each
+        start's record is used once."""
+        return self._signatures.pop(call, None) or self._belief_signature(call)
+
+    def _belief_signature(self, call: str) -> tuple[Any, ...]:
+        """What the robot believed of a step's arguments: where each is (its geometry,
+        rounded to 5 cm), what holds it, what it holds. A step that failed is not tried
+        again while this is unchanged."""
+        _, args = self._call(call)
+        sig: list[Any] = []
+        for a in args:
+            region = self.geometry.get(a)
+            c = region.geometry.centroid if region is not None else None
+            where = (round(c.x * 20), round(c.y * 20)) if c is not None else None
+            support = self.beliefs.support_of(a)
+            sig.append((a, where, support))
+        sig.append(self.world.robot.holding is None)
+        return tuple(sig)

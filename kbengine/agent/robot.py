@@ -4,7 +4,11 @@ sense -> events -> phi_ISM -> commands -> grounding (Alg. 5) -> planning -> Petr
 executed in sim2d -> effects, sensing results and failures back into the KB -> replan.
 
 The :class:`Robot` owns one simulated world (the ground truth) and one knowledge base (the
-robot's beliefs); they differ, and the scenario runner checks both. Knowledge revision
+robot's beliefs); they differ, and the scenario runner checks both. The robot's
+perception, beliefs and actions never read the world's truth: its sensors report
+detections that name nothing, it associates them with what it knows, and its actions go
+where it believes things are (:class:`kbengine.agent.scene.BelievedScene`); the world only
+decides what really happens. Knowledge revision
 (thesis 1.1): when a search finds the sought object missing where it was believed or
 usually stored, the negative observation enters the KB (``not_on/2``), the next candidate
 place (by typicality and subsumption) is planned for, and when the object turns up
@@ -23,7 +27,7 @@ import planner
 import planner.pnp as pnp
 import qsr
 import sim2d
-from kbengine.agent.base import TICK, Pending, Trace, world_holds
+from kbengine.agent.base import TICK, Pending, Trace
 from kbengine.agent.beliefs import Beliefs
 from kbengine.agent.execution import Execution
 from kbengine.agent.goals import Goals
@@ -31,6 +35,7 @@ from kbengine.agent.outcomes import CommandOutcome, CommandStatus, StepOutcome
 from kbengine.agent.perception import Perception
 from kbengine.agent.planning_snapshot import build as build_snapshot
 from kbengine.agent.revision import Revision
+from kbengine.agent.scene import BelievedScene
 from kbengine.agent.understanding import Understanding
 from kbengine.errors import KBError
 from kbengine.kb.engine import KnowledgeBase
@@ -46,6 +51,9 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
     """Sandy: the agent of thesis Alg. 1 over a simulated world and a Prolog KB.
 
     ``narrate`` receives one line per thing the robot believes, decides or does.
+    ``qsr_on`` chooses the geometry the grounder's spatial reasoning uses: the entities'
+    M_s (``"ms"``, default) or the P_s approximation of the semantic map (``"ps"``,
+    thesis 6.2.1).
     """
 
     def __init__(
@@ -60,6 +68,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         kb: KnowledgeBase | None = None,
         skip_knowledge: bool = False,
         event_log: Path | None = None,
+        qsr_on: str = "ms",
     ) -> None:
         self.scenario = scenario
         self.seed = scenario.seed if seed is None else seed
@@ -74,8 +83,18 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
             from sim2d.affordance import AffordanceLibrary
 
             self.affordances = AffordanceLibrary.default(seed=self.seed)
+        if qsr_on not in ("ms", "ps"):
+            raise KBError(f"qsr_on must be 'ms' or 'ps', got {qsr_on!r}")
+        self.qsr_on = qsr_on
         self.geometry: dict[str, qsr.Region] = GeometryMap()  # versioned: see its doc
-        self.beliefs = Beliefs(self.kb, self.world, self.geometry)
+        self.beliefs = Beliefs(self.kb, self.geometry)
+        self.scene = BelievedScene(self)
+        self.provenance: dict[str, list[int]] = {}
+        self.belief_epoch = 0
+        self._failed_steps: set[tuple[str, Any]] = set()
+        self._signatures: dict[str, tuple[Any, ...]] = {}
+        self._last_failure: str | None = None
+        self._tracker_rng = np.random.default_rng([self.seed, 17])
         self.smap = None
         self.event_log = event_log
         self._log = None
@@ -90,6 +109,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         self._speaker: str | None = None
         self._failure: str | None = None
         self._regions: dict[str, str] = {}
+        self._between: dict[str, str] = {}
         self._followed: set[str] = set()
         self._load_knowledge(skip_knowledge)
         if self.affordances is not None and not skip_knowledge:
@@ -100,7 +120,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
         if not skip:  # a KB resumed from its journal already holds this knowledge
             load_world_knowledge(self.kb, self.scenario.world, self.scenario.knowledge)
         for name in self.kb.instances():
-            region = self._true_region(name)
+            region = self._told_region(name)
             if region is not None:
                 self.geometry[name] = region
         self.geometry["robot"] = self._robot_region()
@@ -188,7 +208,7 @@ class Robot(Perception, Understanding, Goals, Execution, Revision):
 
     def snapshot(self) -> planner.Snapshot:
         """A plain picture of the KB for the planner (thesis 6.2.2: domain knowledge from P)."""
-        return build_snapshot(self.beliefs, near=lambda n: world_holds(self.world, ("near", "robot", n)))
+        return build_snapshot(self.beliefs, near=self.believed_near)
 
     def believed_positions(self) -> dict[str, tuple[float, float]]:
         """Where the robot believes each thing of its map is (its geometry's centre); its

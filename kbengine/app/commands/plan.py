@@ -29,6 +29,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
                  "planner": None, "plan_time_s": None, "pnp": None}
     if grounding.question:
         doc["question"] = grounding.question
+    if out.get("refusal"):
+        doc["refusal"] = out["refusal"]
     plan = out["plan"]
     if plan is not None:
         import planner
@@ -57,8 +59,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if holds:
         doc["message"] = "the goal already holds: nothing to do"
     elif not doc["plan"]:
-        doc["message"] = (doc.get("reason") or grounding.message or grounding.question
-                          or _WHY.get(status, f"no plan ({status})"))
+        doc["message"] = (doc.get("refusal") or doc.get("reason") or grounding.message
+                          or grounding.question or _WHY.get(status, f"no plan ({status})"))
     if args.json:
         print(json.dumps(doc, indent=2))
     else:
