@@ -439,4 +439,5 @@ py_op(check_changes(M, Changes), R) :- kb_check_changes(M, Changes, R).
 py_op(export_rdf(M, File, Format), R) :- kb_export_rdf(M, File, Format, R).
 py_op(import_rdf(M, File, Format), R) :- kb_import_rdf(M, File, Format, R).
 py_op(bench(M, Goals), R) :- kb_bench(M, Goals, R).
-py_op(shutdown, ok) :- rdf_stop_gc.
+py_op(shutdown, ok) :-  % rdf.pl loads at its first use: no RDF, no GC thread to stop
+    (   current_predicate(sandy_rdf:rdf_stop_gc/0) -> sandy_rdf:rdf_stop_gc ; true ).
