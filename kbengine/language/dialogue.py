@@ -26,7 +26,7 @@ from kbengine.language.grounding.view import KBView
 from kbengine.language.lexicon import Lexicon, phrase_of
 from kbengine.language.parser import ParseStatus, RefExpr, normalise, parse, parse_answer
 
-__all__ = ["resolve_answer", "filter_by_answer", "classify_reply", "is_cancel", "is_no",
+__all__ = ["resolve_answer", "filter_by_answer", "classify_reply", "answer_part", "is_cancel", "is_no",
            "CANCEL_PHRASES", "NO_PHRASES"]
 
 _NEGATIVE = ("no", "none", "neither", "nevermind", "never mind", "cancel", "forget it")
@@ -164,12 +164,21 @@ def is_cancel(text: str) -> bool:
     return _words(text) in CANCEL_PHRASES or is_no(text)
 
 
+_LEAD = re.compile(r"^\s*(?:no|nope|yes|yeah|yep|well|i mean)\s*[,;:.!-]?\s+(?=\S)", re.IGNORECASE)
+
+
+def answer_part(text: str) -> str:
+    """The answer in a reply that starts with "no," or "yes," ("no, the red one")."""
+    return _LEAD.sub("", text, count=1)
+
+
 def classify_reply(result: GroundingResult, text: str, kb: Any,
                    geometry: Mapping[str, Any] | None = None, *,
                    lexicon: Lexicon | None = None, use_qsr: bool = True) -> str:
     """What a line typed while ``result``'s question is pending is: ``"cancel"`` (drop the
     question), ``"answer"`` (it reads as an answer to *this* question) or ``"command"``
-    (a new command or statement: the question is dropped and the line is understood anew).
+    (a new command, statement or question: the question is dropped and the line is
+    understood anew). "no, the red one" is the answer "the red one".
 
     An answer is what narrows the pending candidates -- a description ("the red one"), a
     name or its last word ("platform A", "A"), an ordinal, a relation ("the one by the
@@ -183,11 +192,12 @@ def classify_reply(result: GroundingResult, text: str, kb: Any,
         return "command"
     lexicon = lexicon or Lexicon.from_kb(kb)
     candidates = list(result.candidates.get(result.pending_role, []))
-    kept, _, _ = filter_by_answer(candidates, text, kb, geometry, lexicon=lexicon, use_qsr=use_qsr,
+    kept, _, _ = filter_by_answer(candidates, answer_part(text), kb, geometry, lexicon=lexicon, use_qsr=use_qsr,
                                   speaker=result.speaker, robot=result.robot)
     if kept:
         return "answer"
     parsed = parse(text, lexicon)
-    if parsed.status == ParseStatus.UNSUPPORTED or (parsed.status == ParseStatus.PARSED and parsed.frames):
-        return "command"
+    if parsed.status is not ParseStatus.NOT_UNDERSTOOD and (
+            parsed.frames or parsed.status is not ParseStatus.PARSED):
+        return "command"  # a command, a statement, a question of the person's, an unsupported request
     return "answer"

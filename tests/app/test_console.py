@@ -138,7 +138,9 @@ def test_a_new_command_while_a_question_is_pending_runs(tmp_path: Path) -> None:
     out = s.say("go to the bed", "dropped", r"goto\(bed_1\)", r"done: Done\.")
     assert "answers: 'go to the bed'" not in out  # not taken for an answer
     s.say("bring me the mug", "asked: Which mug", prompt=ANSWER)
-    s.say("the red one", r"done: Done\.")  # an answer is still an answer
+    s.say("anna: where is the book?", "dropped", "answered: ")  # a question of one's own
+    s.say("bring me the mug", "asked: Which mug", prompt=ANSWER)
+    s.say("no, the red one", r"done: Done\.")  # an answer is still an answer
     s.say(":ask held_by(mug_2, daniele)", r"1 answer\(s\)")
     s.quit()
 

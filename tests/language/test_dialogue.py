@@ -85,9 +85,9 @@ def test_a_reply_is_an_answer_a_new_command_or_a_cancel():
     def kind(text: str) -> str:
         return classify_reply(q, text, world.kb, world.geometry, lexicon=world.lexicon)
 
-    for text in ("the one next to the wall", "platform C", "B", "the second one"):
+    for text in ("the one next to the wall", "platform C", "B", "the second one", "no, platform C"):
         assert kind(text) == "answer", text
-    for text in ("follow me", "turn on the light"):
+    for text in ("follow me", "turn on the light", "where is the hammer?"):
         assert kind(text) == "command", text
     for text in ("never mind", "No.", "Forget it!", "stop", "cancel", "none of them"):
         assert kind(text) == "cancel", text
