@@ -1,4 +1,4 @@
-"""``sandy repl``: the interactive console, a conversation with the robot (shared/spec/cli.md).
+"""``sandy repl``: the interactive console, a conversation with the robot (docs/cli.md).
 
 Utterances go to the robot as a person would say them; lines starting with ``:`` are
 console commands (``:help`` lists them; ``docs/console.md`` explains each). Who speaks is

@@ -1,4 +1,4 @@
-"""``sandy experiment dynamics`` (spec/cli.md "Experiments"; thesis 8.3)."""
+"""``sandy experiment dynamics`` (docs/cli.md "Experiments"; thesis 8.3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""``sandy experiment NAME``: experiments that reproduce the thesis's results (spec/cli.md
+"""``sandy experiment NAME``: experiments that reproduce the thesis's results (docs/cli.md
 "Experiments"; ``grounding`` is the thought experiment of thesis 6.3.1, Fig. 6.6;
 ``handover`` and ``defender`` the policy-learning experiments of 7.3, run by
 :mod:`kbengine.experiments.policy`)."""
