@@ -122,13 +122,11 @@ class Console_:
         An invalid file, or a session that cannot be opened, leaves the console where it was.
         """
         from kbengine.app.session import session_key
-        from kbengine.scenario.bundled import bundled_scenario
+        from kbengine.scenario.bundled import bundled_scenario, resolve_scenario
         from kbengine.scenario.format import load_scenario
 
-        path = Path(target) if target else bundled_scenario("sandy.toml")
-        if target and not path.exists() and path.suffix == "" and len(path.parts) == 1:
-            named = bundled_scenario(f"{target}.toml")  # "home": the bundled scenario of that name
-            path = named if named.is_file() else path
+        # "home": the bundled scenario of that name
+        path = Path(resolve_scenario(str(target))) if target else bundled_scenario("sandy.toml")
         scenario = load_scenario(path)
         folder, explicit = None, False
         if self.kb_dir is not None and self._kb_dir_world in (None, path.resolve()):
