@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 
 import qsr
-from kbengine.agent.base import RobotBase, fmt_fact, world_holds
+from kbengine.agent.base import RobotBase, fmt_fact
 from kbengine.kb.terms import Var
 from kbengine.language.grounding.result import GroundedFrame, GroundingResult
 from kbengine.language.parser import Frame
@@ -54,12 +54,80 @@ class Goals(RobotBase):
                     frame_roles[role] = roles[key]
         return frame_goals(name, frame_roles, speaker, is_area=self._is_area,
                            is_container=self.beliefs.is_container,
-                           is_person=lambda n: n in self.world.people)
+                           is_person=lambda n: n in self.tracked_people(),
+                           place=self._placement_goal)
+
+    def _placement_goal(self, theme: str, goal: str) -> tuple[str, ...]:
+        """Where a placing or bringing command leaves its theme: in a container, on a
+        support, or -- next to a portable thing (the book) -- on what that thing is on."""
+        if self.beliefs.is_container(goal):
+            return ("in", theme, goal)
+        if self.beliefs.is_portable(goal):
+            support = self.beliefs.support_of(goal)
+            if support is not None and support != "robot" and support not in self.tracked_people():
+                self.narrate(f"Sandy puts {theme} next to {goal}: on {support}, which holds it")
+                return ("on", theme, support)
+        return ("on", theme, goal)
 
     def _is_area(self, name: str) -> bool:
         """A room or area (a location): things are brought *into* it, not put on it."""
         types = set(self.kb.type_of(name))
         return bool(types & {"location", "room", "area"}) and "object" not in types
+
+    #: ``near`` as the spec's world facts say it (metres from the footprint).
+    NEAR_DISTANCE = 0.75
+
+    def believed_near(self, name: str, distance: float | None = None) -> bool:
+        """The robot's centre within ``distance`` (default: the spec's ``near``) of where
+        ``name`` is believed to be; a person by the tracker."""
+        from shapely.geometry import Point
+
+        limit = self.NEAR_DISTANCE if distance is None else distance
+        x, y, _ = self.world.robot.pose
+        person = self.tracked_people().get(name)
+        if person is not None:
+            return Point(x, y).distance(Point(person.pose[0], person.pose[1])) <= limit + 0.25
+        region = self.geometry.get(name)
+        return region is not None and region.geometry.distance(Point(x, y)) <= limit
+
+    def believed_in_front(self, name: str) -> bool:
+        """Near and inside the believed front sector (45 degrees either side)."""
+        import math
+
+        if not self.believed_near(name):
+            return False
+        region = self.geometry.get(name)
+        person = self.tracked_people().get(name)
+        if person is not None:
+            tx, ty, heading = person.pose
+        elif region is not None and region.heading is not None:
+            c = region.geometry.centroid
+            tx, ty, heading = c.x, c.y, region.heading
+        else:
+            return False
+        x, y, _ = self.world.robot.pose
+        bearing = math.degrees(math.atan2(y - ty, x - tx))
+        return abs((bearing - heading + 180.0) % 360.0 - 180.0) <= 45.0
+
+    def _believed_between(self, name: str) -> bool:
+        """The robot within 0.5 m of the midpoint of the two believed grounds."""
+        import math
+
+        other = self._between.get(name)
+        a, b = self.geometry.get(name), self.geometry.get(other or "")
+        if a is None or b is None:
+            return False
+        ca, cb = a.geometry.centroid, b.geometry.centroid
+        x, y, _ = self.world.robot.pose
+        return math.hypot(x - (ca.x + cb.x) / 2, y - (ca.y + cb.y) / 2) <= 0.5
+
+    def believed_at(self, name: str) -> bool:
+        """The robot's centre inside the believed footprint of a room or area."""
+        from shapely.geometry import Point
+
+        region = self.geometry.get(name)
+        x, y, _ = self.world.robot.pose
+        return region is not None and region.geometry.covers(Point(x, y))
 
     def _describe_goal(self, goal: tuple[str, ...]) -> str:
         if goal[0] == "robot_at" and goal[1] in self._regions:
@@ -70,16 +138,18 @@ class Goals(RobotBase):
         pred, *args = goal
         if pred == "holding":
             return self.kb.holds("held_by", args[0], "robot")
-        if pred == "robot_at":
+        if pred == "robot_at":  # on the believed geometry: the robot checks what it believes
             if self._regions.get(args[0]) == "in_front_of":  # the spec's in_front_of fact
-                return world_holds(self.world, ("in_front_of", "robot", args[0]))
+                return self.believed_in_front(args[0])
+            if self._regions.get(args[0]) == "between":
+                return self._believed_between(args[0])
             if args[0] in self._regions:
-                ground = self._true_region(args[0])
+                ground = self.geometry.get(args[0])
                 return ground is not None and qsr.evaluate(
                     self._regions[args[0]], self._robot_region(), [ground]).holds
             if self._is_area(args[0]):
-                return world_holds(self.world, ("at", "robot", args[0]))
-            return world_holds(self.world, ("near", "robot", args[0]))
+                return self.believed_at(args[0])
+            return self.believed_near(args[0])
         if pred == "followed":
             return args[0] in self._followed
         return self.kb.holds(pred, *args)
@@ -100,31 +170,41 @@ def drop_implied(goals_by_frame: list[list[tuple[str, ...]]]) -> list[list[tuple
 
 def frame_goals(name: str | None, frame_roles: Mapping[str, str], speaker: str | None, *,
                 is_area: Callable[[str], bool], is_container: Callable[[str], bool],
-                is_person: Callable[[str], bool]) -> list[tuple[str, ...]]:
+                is_person: Callable[[str], bool],
+                place: Callable[[str, str], tuple[str, ...]] | None = None
+                ) -> list[tuple[str, ...]]:
     """The planning goal facts of one grounded frame (thesis 6.2.2: a grounded command becomes
     a planning goal); the frame's name decides the goal's shape, ``[]`` when it has none.
 
     Bringing or giving to a person gives ``held_by`` (the speaker when no one is named), to
     a room or area ``holding`` then ``robot_at``, onto a thing ``in`` a container or ``on``
-    it; Placing the same without a person; Taking ``holding``; Motion ``robot_at``;
+    it (``place(theme, where)`` decides, when given); Placing the same without a person; Taking ``holding``; Motion ``robot_at``;
     following (Cotheme) ``followed``; Locating ``robot_at`` the place given, else ``holding``.
     """
     theme = frame_roles.get("Theme")
     goal = frame_roles.get("Goal")
     person = frame_roles.get("Beneficiary") or frame_roles.get("Recipient")
+
+    def placed(obj: str, where: str) -> tuple[str, ...]:
+        if place is not None:
+            return place(obj, where)
+        return ("in" if is_container(where) else "on", obj, where)
+
     if name in ("Bringing", "Giving"):
-        if goal and is_area(goal):  # "take it to the bathroom": carry it there
-            return [("holding", theme), ("robot_at", goal)] if theme else []
-        if goal and not is_person(goal) and goal != speaker:
-            return [("in" if is_container(goal) else "on", theme, goal)] if theme else []
         target = person or goal or speaker
+        if target and not is_person(target) and target != speaker:
+            # "bring the hammer to platform A" (whatever role the place filled): carry it
+            # there -- into a room, onto or into a thing
+            if is_area(target):  # "take it to the bathroom"
+                return [("holding", theme), ("robot_at", target)] if theme else []
+            return [placed(theme, target)] if theme else []
         return [("held_by", theme, target)] if theme and target else []
     if name == "Placing":
         if not (theme and goal):
             return []
         if is_area(goal):
             return [("holding", theme), ("robot_at", goal)]
-        return [("in" if is_container(goal) else "on", theme, goal)]
+        return [placed(theme, goal)]
     if name == "Taking":
         return [("holding", theme)] if theme else []
     if name == "Motion":

@@ -36,8 +36,8 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
     for row in kb.ask("instance_of", Var("E"), Var("C")):
         asserted.setdefault(str(row["E"]), []).append(str(row["C"]))
     for name in sorted(kb.instances()):
-        if name == "robot" or "wall" in asserted.get(name, ()):
-            continue
+        if name == "robot":
+            continue  # (walls are places with a front: "go to the wall")
         cls = asserted[name][0] if asserted.get(name) else "thing"
         root = beliefs.root_of(name)
         if cls in ROOTS:
@@ -49,6 +49,8 @@ def build(beliefs: Beliefs, *, near: Callable[[str], bool]) -> planner.Snapshot:
             cls = f"{cls}_{root}"
         types[cls] = root
         objects[name] = cls
+        if root == "item" and beliefs.is_container(name):
+            facts.add(("can_contain", name))  # a portable container (a box)
     near = [n for n in objects if near(n) and objects[n] != "item"
             and types.get(objects[n]) != "item"]
     if near:

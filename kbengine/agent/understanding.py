@@ -87,13 +87,13 @@ class Understanding(RobotBase):
             self.narrate("Sandy: all right, it will not do it.")
             return CommandOutcome(CommandStatus.DONE, "All right, I will not do it.")
         self._refresh_dynamic_geometry()
-        result = dialogue.resolve_answer(pending.result, text, self.kb, self.geometry,
+        result = dialogue.resolve_answer(pending.result, text, self.kb, self.grounding_geometry(),
                                          lexicon=self.lexicon, use_qsr=self.use_qsr)
         return self._after_grounding(result, pending.parse, pending.speaker, pending.utterance)
 
     def _understand(self, parsed: ParseResult, *, speaker: str | None, utterance: str) -> CommandOutcome:
         self._refresh_dynamic_geometry()
-        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+        result = grounding_mod.ground(parsed, self.kb, self.grounding_geometry(), speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         return self._after_grounding(result, parsed, speaker, utterance)
 
@@ -150,7 +150,7 @@ class Understanding(RobotBase):
         self.lexicon = Lexicon.from_kb(self.kb)
         parsed = parse(text, self.lexicon)
         self._refresh_dynamic_geometry()
-        result = grounding_mod.ground(parsed, self.kb, self.geometry, speaker=speaker,
+        result = grounding_mod.ground(parsed, self.kb, self.grounding_geometry(), speaker=speaker,
                                       use_qsr=self.use_qsr, robot="robot")
         out: dict[str, Any] = {"parse": parsed, "grounding": result, "goals": [], "plan": None, "net": None}
         if result.status not in (GroundingStatus.GROUNDED, GroundingStatus.UNKNOWN) or not result.roles:
@@ -162,7 +162,11 @@ class Understanding(RobotBase):
             return out
         snapshot = self.snapshot()
         self.last_snapshot, self.last_goals = snapshot, goals
-        plan = planner.solve(snapshot, goals, timeout=20.0)
+        try:
+            plan = planner.solve(snapshot, goals, timeout=20.0)
+        except planner.PlanningValueError as exc:  # a goal the domain cannot express
+            out["refusal"] = f"I cannot do that: {exc}"
+            return out
         out["plan"] = plan
         if plan.status.name == "SOLVED":
             net = pnp.compile_plan([planner.format_action(a) for a in plan.actions], pnp.default_rules())

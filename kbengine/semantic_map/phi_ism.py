@@ -27,8 +27,11 @@ generatePredicate (6.1.2: "string matching between the labels and the classes")
 
 Data association
     an event refers to a known entity when it names it, when the source names it
-    (``event.entity``), or when a known entity of a compatible class (one a kind of the
-    other) has its M_s centroid within the association radius (nearest wins); an entity
+    (``event.entity``), when its footprint mostly coincides with the entity's (the same
+    segment: intersection over union at least 0.5), or when a known entity of a compatible class (one a kind of the
+    other) and, for a recognition, no contradicting property (a colour) has its M_s centroid within the
+    association radius (nearest wins; the robot sets the radius from its sensors' noise
+    model); an entity
     recorded as lost (see below) of a compatible class is re-found by an observation of
     that class anywhere, and so is an entity told to be on/in the thing the observation
     lies on but never seen. A re-observed entity's old P_s, M_s and support relations are
@@ -61,7 +64,7 @@ import shapely
 
 from kbengine.errors import KBValueError
 from kbengine.kb.terms import Change, Var, is_name
-from kbengine.semantic_map.events import Event, EventLog, Perception
+from kbengine.semantic_map.events import SOURCE_RECOGNITION, Event, EventLog, Perception
 from kbengine.semantic_map.facts import Fact, fact_of
 from kbengine.semantic_map.labels import COLOUR_WORDS, LabelMatch, label_words, match_label
 from kbengine.semantic_map.model import EntityGeometry, SemanticMap, fact_text
@@ -165,6 +168,15 @@ def _compatible(kb: KnowledgeBase, a: str, b: str) -> bool:
     return a == b or kb.kind_of(a, b) or kb.kind_of(b, a)
 
 
+def _properties_agree(kb: KnowledgeBase, name: str, match: LabelMatch) -> bool:
+    """No property the label states (a colour) contradicts what is known of ``name``."""
+    for key, value in match.properties:
+        known = {str(b["V"]) for b in kb.ask(key, name, Var("V"))}
+        if known and str(value) not in known:
+            return False
+    return True
+
+
 def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match: LabelMatch, radius: float) -> str | None:
     if event.entity is not None:
         return event.entity
@@ -173,16 +185,29 @@ def _associate(sm: SemanticMap, event: Event, geometry: shapely.Geometry, match:
     if match.cls is None or geometry is None or geometry.is_empty:
         return None
     c = geometry.centroid
+    # a recogniser's colour tells things apart; a person's label is a statement about the
+    # thing pointed at (a contradiction is then an inconsistency to ask about)
+    recognised = event.source == SOURCE_RECOGNITION
+    # the same segment: a footprint that mostly coincides with a known one is that thing,
+    # whatever the label says (a wrong label is then an inconsistency, not a new thing)
+    area = geometry.area
+    for name in sm.near((c.x, c.y), radius):
+        other = sm.entities[name].geometry
+        if area > 0 and other.area > 0:
+            union = geometry.union(other).area
+            if union > 0 and geometry.intersection(other).area / union >= 0.5:
+                return name
     seen: dict[str, bool] = {}  # class -> compatible, asked once per class
     for name in sm.near((c.x, c.y), radius):
         rec = sm.entities[name]
         if rec.cls not in seen:
             seen[rec.cls] = _compatible(sm.kb, rec.cls, match.cls)
-        if seen[rec.cls]:
+        if seen[rec.cls] and (not recognised or _properties_agree(sm.kb, name, match)):
             return name
     for name in sorted(sm.lost):
         cls = sm.kb.class_of(name)
-        if cls is not None and _compatible(sm.kb, cls, match.cls):
+        if cls is not None and _compatible(sm.kb, cls, match.cls) and (
+                not recognised or _properties_agree(sm.kb, name, match)):
             return name
     # an entity believed on/in the thing the observation lies on, whose M_s is unknown
     # (knowledge told, never seen): seeing one of its class there is seeing it
