@@ -60,6 +60,23 @@ ACTION_EFFECTS: dict[str, tuple[str, str | None]] = {
 
 
 
+#: Frames whose goal needs a Theme: what the robot is to carry, put, take or give.
+_THEME_FRAMES = {"Placing": "put", "Bringing": "bring", "Taking": "take", "Giving": "give"}
+
+
+def _missing_core_role(frame_names: set[str | None], roles: Mapping[str, str]) -> str | None:
+    """What a command without a planning goal failed to say (``"what to put"``), when a
+    frame's core element (FrameNet's Theme, or Placing's Goal) is missing; else None."""
+    has_theme = any(r == "Theme" or r.endswith(".Theme") for r in roles)
+    has_goal = any(r.endswith("Goal") for r in roles)
+    for name in sorted(n for n in frame_names if n in _THEME_FRAMES):
+        if not has_theme:
+            return f"what to {_THEME_FRAMES[name]}"
+        if name == "Placing" and not has_goal:
+            return "where to put it"
+    return None
+
+
 class Execution(RobotBase):
     """The robot's execution (a part of :class:`kbengine.agent.Robot`)."""
 
@@ -83,9 +100,12 @@ class Execution(RobotBase):
         goals_by_frame = drop_implied(self._goals_of_result(result, frames, speaker))
         if not goals_by_frame:
             names = {getattr(f, "frame", None) or getattr(f, "name", None) for f in frames}
-            if "Placing" in names and not any(r.endswith("Goal") for r in roles):
-                # "put the sofa" (a misheard "go in front of the sofa"): where to, is missing
-                reply = "I did not understand where to put it."
+            missing = _missing_core_role(names, roles)
+            if missing is not None:
+                # "put the sofa" / "put in front of the table" (a misheard "go in front of
+                # the sofa"): a core frame element is missing, so the command was not
+                # understood -- it is not a task the robot failed at
+                reply = f"I did not understand {missing}."
                 self.narrate(f"Sandy: {reply}")
                 return CommandOutcome(CommandStatus.NOT_UNDERSTOOD, reply, grounded=roles)
             reply = "I understood, but I do not know how to do that."

@@ -176,3 +176,16 @@ def test_an_unreachable_region_fails_with_a_reason() -> None:
     out = spatial.hear("go to the right of platform a", speaker="daniele")
     assert out.status == "failed"
     assert "right_of(platform_a)" in out.reply
+
+
+@pytest.mark.parametrize("text, missing", [
+    ("put in front of the table", "what to put"),  # a misheard "go in front of the table"
+    ("put the book", "where to put it"),
+])
+def test_a_command_missing_its_core_element_is_not_understood_rather_than_failed(
+        text: str, missing: str) -> None:
+    home = robot("home", affordances=False)
+    out = home.hear(text, speaker="daniele")
+    assert out.status == "not_understood", (out.status, out.reply)
+    assert missing in out.reply
+    assert not home.plans  # nothing was planned or run
