@@ -11,7 +11,8 @@ Prints
   full greedy choice in the Sandy world (masking included);
 * the error of the learned approach behaviour against held-out demonstrations, 6.3.2's
   protocol: the approach model is learned from 3 demonstrations recorded in the simulator
-  by the scripted expert; the robot then runs ``goto(platform)`` with the learned
+  by a scripted demonstrator (the careful expert of the robot's default library, a
+  non-expert at ``NON_EXPERT_NOISE``, and a user with a preference); the robot then runs ``goto(platform)`` with the learned
   affordance (A* + path follower of sim2d) from random starts, and its final pose is compared
   with demonstrations of the same approach it did not learn from: distance to the target's
   front face (cm), position (cm) and heading (degrees). The thesis reports 9 cm and 22
@@ -39,6 +40,7 @@ from sim2d.actions import ActionStatus, make_action  # noqa: E402
 from sim2d.affordance.demonstrations import (  # noqa: E402
     APPROACH_EXPERT,
     FOLLOW_EXPERT,
+    NON_EXPERT_APPROACH,
     Demonstration,
     PoseExpert,
     WorldScene,
@@ -240,7 +242,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     print(f"seed {args.seed}")
     timing(args.repeat, args.seed)
-    approach_error(args.trials, args.seed, APPROACH_EXPERT, "the default expert")
+    approach_error(args.trials, args.seed, APPROACH_EXPERT,
+                   "the careful expert of the robot's default library")
+    approach_error(args.trials, args.seed, NON_EXPERT_APPROACH,
+                   "a non-expert (NON_EXPERT_NOISE, the level of 6.3.2)")
     approach_error(args.trials, args.seed, USER_EXPERT, "a user with a preference")
     return 0
 

@@ -392,8 +392,21 @@ class FollowExpert:
         return Demonstration(self.task, tuple(steps), min(self.warmup_steps, len(steps) - 1))
 
 
+NON_EXPERT_NOISE = (0.07, 0.08, 14.0)
+"""Where a non-expert demonstrator ends up, per demonstration: standard deviations of the
+goal's distance out (m), sideways offset (m) and relative heading (degrees). Thesis 6.3.2
+learns the approach from "3 non-expert demonstrations" and reaches 9 cm / 22 degrees; with
+these deviations two demonstrations differ by about 8 cm out, 12 cm in position and 16
+degrees in heading (``bench/affordance.py`` prints the measured spread), where a careful
+expert (``PoseExpert``'s default noise) differs by about 5 cm / 7 degrees."""
+
 APPROACH_EXPERT = PoseExpert("approach", (0.45, 0.0, 180.0))
-"""Approach: in front of an object's front face, 0.45 m out, facing it (6.3.2)."""
+"""Approach: in front of an object's front face, 0.45 m out, facing it (6.3.2), shown by a
+careful expert (the robot's default library)."""
+
+NON_EXPERT_APPROACH = PoseExpert("approach", APPROACH_EXPERT.goal, noise=NON_EXPERT_NOISE)
+"""The same approach shown by a non-expert (:data:`NON_EXPERT_NOISE`), as in 6.3.2's
+evaluation; ``bench/affordance.py`` measures the learned behaviour at this level."""
 
 PICK_EXPERT = PoseExpert("pick", (0.40, 0.0, 180.0), noise=(0.03, 0.04, 5.0))
 """Pick: at the support's front face in line with the object, facing it."""

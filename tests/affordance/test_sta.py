@@ -235,3 +235,20 @@ def test_prior_descriptors_start_every_state_at_the_prior_signature() -> None:
         theta = lam.signature([speed])
         assert np.allclose(theta.means, theta_i.means, atol=1e-9)
         assert np.allclose(theta.covariances, theta_i.covariances, atol=1e-9)
+
+
+def test_non_expert_demonstrations_spread_as_documented_and_more_than_the_expert() -> None:
+    from itertools import combinations
+
+    from sim2d.affordance.demonstrations import NON_EXPERT_APPROACH
+
+    def spread(expert) -> tuple[float, float]:
+        finals = [d.final_local() for d in record_demonstrations(expert, 12, seed=5)]
+        pos = [math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in combinations(finals, 2)]
+        ang = [abs((a[2] - b[2] + 180.0) % 360.0 - 180.0) for a, b in combinations(finals, 2)]
+        return float(np.mean(pos)), float(np.mean(ang))
+
+    expert_pos, expert_ang = spread(APPROACH_EXPERT)
+    pos, ang = spread(NON_EXPERT_APPROACH)
+    assert pos > 1.5 * expert_pos and ang > 1.5 * expert_ang
+    assert 0.07 < pos < 0.18 and 10.0 < ang < 25.0  # about 12 cm / 16 degrees apart
