@@ -75,14 +75,15 @@ class Understanding(RobotBase):
         frame = Frame("Motion", "go", {"Goal": goal})
         return ParseResult(heard, ParseStatus.PARSED, frames=[frame], readings=[[frame]])
 
-    def answer(self, text: str) -> CommandOutcome:
-        """The person's reply to the pending clarification question."""
+    def answer(self, text: str, *, by: str | None = None) -> CommandOutcome:
+        """The reply of ``by`` (default: the person who was asked) to the pending
+        clarification question; the command keeps its own speaker ("me")."""
         from kbengine.language import dialogue
 
         if self.pending is None:  # nothing asked: the person simply says it (again)
-            return self.hear(text, speaker=self.scenario.first_person)
+            return self.hear(text, speaker=by or self.scenario.first_person)
         pending, self.pending = self.pending, None
-        self.narrate(f"{pending.speaker or 'someone'} answers: {text!r}")
+        self.narrate(f"{by or pending.speaker or 'someone'} answers: {text!r}")
         if dialogue.is_cancel(text):  # "no", "never mind": the question ends politely
             self.narrate("Sandy: all right, it will not do it.")
             return CommandOutcome(CommandStatus.DONE, "All right, I will not do it.")

@@ -286,7 +286,7 @@ class Console_:
                 return
             if kind == "answer":
                 with self._watching():
-                    self._show_outcome(robot.answer(dialogue.answer_part(line)))
+                    self._show_outcome(robot.answer(dialogue.answer_part(line), by=speaker))
                 return
             self.drop_question(f"a new command: the question about {robot.pending.utterance!r} is dropped")
         with self._watching():

@@ -189,3 +189,13 @@ def test_a_command_missing_its_core_element_is_not_understood_rather_than_failed
     assert out.status == "not_understood", (out.status, out.reply)
     assert missing in out.reply
     assert not home.plans  # nothing was planned or run
+
+
+def test_an_answer_is_narrated_as_said_by_who_answered() -> None:
+    lines: list[str] = []
+    home = robot("home", affordances=False, narrate=lines.append)
+    out = home.hear("bring me the bottle", speaker="daniele")
+    assert out.status == "asked", out.reply
+    home.answer("the first one", by="anna")
+    assert any(line.startswith("anna answers") for line in lines), lines
+    assert not any(line.startswith("daniele answers") for line in lines)
