@@ -58,6 +58,8 @@ from typing import Any
 
 import numpy as np
 
+from kbengine.scenario.association import association
+
 __all__ = [
     "ServiceRobotParameters",
     "generate_world",
@@ -228,25 +230,6 @@ def generate_world(params: ServiceRobotParameters, seed: int) -> tuple[dict[str,
 
 
 # --------------------------------------------------------------------------- evaluation
-
-
-def association(robot: Any) -> dict[str, str]:
-    """The robot's entities matched to the world's (evaluation only).
-
-    Each entity the robot built from detections (``robot.provenance``: entity -> detection
-    ids) is the world entity most of those detections came from (the world's evaluation
-    record, :meth:`sim2d.World.truth_of`); an entity told by a person keeps its name.
-    """
-    out: dict[str, str] = {}
-    for name, ids in robot.provenance.items():
-        votes: dict[str, int] = {}
-        for i in ids:
-            truth = robot.world.truth_of(i)
-            if truth is not None:
-                votes[truth] = votes.get(truth, 0) + 1
-        if votes:
-            out[name] = min(votes, key=lambda k: (-votes[k], k))
-    return out
 
 
 def _edit_distance(a: Sequence[str], b: Sequence[str]) -> int:
